@@ -1,0 +1,37 @@
+# capsflow: the two commands of the README, plus the targets around them.
+#   make demo           install deps, build (Release), run the built-in default case
+#   make test           install deps, build (Release), run every test except label `slow`
+#   make test-all       ... including `slow`
+#   make test-sanitize  unit tests under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make docs           regenerate docs/config-reference.md from the schema
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+EXE  := build/release/apps/capsflow/capsflow
+
+.PHONY: deps build demo test test-all test-sanitize docs clean
+
+deps:
+	bash scripts/install-deps.sh
+
+build: deps
+	cmake --preset release
+	cmake --build --preset release -j $(JOBS)
+
+demo: build
+	$(EXE) run --dry-run --out runs/demo --force
+
+test: build
+	ctest --preset release -j $(JOBS)
+
+test-all: build
+	ctest --preset release-all -j $(JOBS)
+
+test-sanitize: deps
+	cmake --preset sanitize
+	cmake --build --preset sanitize -j $(JOBS)
+	ctest --preset sanitize -j $(JOBS)
+
+docs: build
+	$(EXE) config explain --format markdown > docs/config-reference.md
+
+clean:
+	rm -rf build

@@ -1,0 +1,111 @@
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "capsflow/config/explain.hpp"
+#include "capsflow/core/build_info.hpp"
+#include "capsflow/core/error.hpp"
+#include "commands.hpp"
+
+namespace fs = std::filesystem;
+
+namespace capsflow::app {
+
+namespace {
+
+std::string joined_command_line(int argc, const char* const* argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+// --set may be repeated; each takes exactly one key.path=value.
+CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& target) {
+  return cmd
+      ->add_option("-s,--set", target,
+                   "Override one key: section.key=value or capsule[i].key=value (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+int dispatch(int argc, const char* const* argv) {
+  CLI::App app{"capsflow: elastic capsules and red blood cells in wall-bounded shear flow"};
+  app.set_version_flag("--version", fmt::format("capsflow {} (git {})", build_info().version, build_info().git_revision));
+  app.require_subcommand(1);
+
+  RunOptions run_opt;
+  std::string config_file, out_dir;
+  auto* run = app.add_subcommand("run", "Run a case (the built-in default case when CONFIG is not given)");
+  run->add_option("CONFIG", config_file, "Configuration file (TOML)")->type_name("CONFIG.toml");
+  run->add_option("-o,--out", out_dir, "Run directory to create (default: runs/<config name>-<UTC time>)");
+  add_set_option(run, run_opt.overrides);
+  run->add_option("-t,--threads", run_opt.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
+  run->add_flag("-f,--force", run_opt.force, "Replace an existing run directory of the same name");
+  run->add_flag("-n,--dry-run", run_opt.dry_run,
+                "Validate, create the run directory and report the plan; do not step");
+
+  std::string resume_dir;
+  std::vector<std::string> resume_sets;
+  auto* resume = app.add_subcommand("resume", "Continue a run from its latest checkpoint");
+  resume->add_option("RUN_DIR", resume_dir, "Run directory")->required();
+  add_set_option(resume, resume_sets);
+
+  app.add_subcommand("info", "Version, git revision, compiler, libraries, threads");
+
+  auto* cfg = app.add_subcommand("config", "Inspect the configuration schema and resolved configurations");
+  cfg->require_subcommand(1);
+  std::string format = "text";
+  auto* explain = cfg->add_subcommand("explain", "Every key with type, default, allowed values, unit and meaning");
+  explain->add_option("--format", format, "text or markdown")->check(CLI::IsMember({"text", "markdown"}));
+  std::string show_file;
+  std::vector<std::string> show_sets;
+  auto* show = cfg->add_subcommand("show", "Validate a configuration and print it resolved (defaults filled in)");
+  show->add_option("CONFIG", show_file, "Configuration file (default: the built-in default case)");
+  add_set_option(show, show_sets);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (run->parsed()) {
+    if (!config_file.empty()) run_opt.config = fs::path(config_file);
+    if (!out_dir.empty()) run_opt.out = fs::path(out_dir);
+    run_opt.command_line = joined_command_line(argc, argv);
+    return run_case(run_opt);
+  }
+  if (resume->parsed()) return resume_run(resume_dir, resume_sets);
+  if (app.got_subcommand("info")) {
+    std::cout << info_text();
+    return 0;
+  }
+  if (explain->parsed()) {
+    std::cout << (format == "markdown" ? config::explain_markdown() : config::explain_text());
+    return 0;
+  }
+  if (show->parsed()) {
+    std::cout << show_config(show_file.empty() ? std::nullopt : std::optional<fs::path>(show_file), show_sets);
+    return 0;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main_cli(int argc, const char* const* argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const Error& e) {
+    std::cerr << "capsflow: " << category_name(e.category()) << ": " << e.what() << '\n';
+    return exit_code(e.category());
+  } catch (const std::exception& e) {
+    std::cerr << "capsflow: internal error: " << e.what() << "\n(this is a bug in capsflow; please report it)\n";
+    return 1;
+  }
+}
+
+}  // namespace capsflow::app

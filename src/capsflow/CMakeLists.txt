@@ -1,0 +1,13 @@
+# One library per layer; each links only the layers below it (see
+# docs/architecture.md), so a wrong-way include fails to link.
+add_library(capsflow_core STATIC core/error.cpp core/build_info.cpp core/text.cpp)
+add_dependencies(capsflow_core capsflow_build_info)
+target_include_directories(capsflow_core PUBLIC ${PROJECT_SOURCE_DIR}/src PRIVATE ${CAPSFLOW_GENERATED_DIR})
+target_link_libraries(capsflow_core PRIVATE capsflow_options)
+
+add_library(capsflow_config STATIC
+  config/value.cpp config/schema.cpp config/resolved.cpp config/loader.cpp config/config.cpp config/explain.cpp)
+target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
+
+add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp)
+target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)

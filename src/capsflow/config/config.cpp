@@ -1,0 +1,165 @@
+#include "capsflow/config/config.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <set>
+
+#include "capsflow/core/error.hpp"
+
+namespace capsflow::config {
+
+namespace {
+
+// Typed access to a resolved table that remembers which keys were read.
+class Reader {
+ public:
+  Reader(const ResolvedConfig& r, std::set<std::string>* seen) : r_(r), seen_(seen) {}
+
+  template <class T>
+  std::optional<T> optional(const std::string& section, const std::string& key, int index = -1) const {
+    if (seen_) seen_->insert(section + "." + key);
+    const Entry* e = r_.find(section, key, index);
+    if (!e) return std::nullopt;
+    return std::get<T>(e->value);
+  }
+  Value raw(const std::string& section, const std::string& key) const {
+    if (seen_) seen_->insert(section + "." + key);
+    const Entry* e = r_.find(section, key);
+    if (!e) throw ConfigError(fmt::format("internal: {}.{} has no value after validation", section, key));
+    return e->value;
+  }
+  template <class T>
+  T get(const std::string& section, const std::string& key, int index = -1) const {
+    auto v = optional<T>(section, key, index);
+    if (!v) throw ConfigError(fmt::format("internal: {}.{} has no value after validation", section, key));
+    return *v;
+  }
+
+ private:
+  const ResolvedConfig& r_;
+  std::set<std::string>* seen_;
+};
+
+template <class E, std::size_t N>
+E parse_enum(const std::string& s, const std::array<EnumName<E>, N>& table) {
+  for (const auto& [name, value] : table)
+    if (s == name) return value;
+  throw ConfigError("internal: unexpected choice " + s);
+}
+
+template <class E, std::size_t N>
+const char* enum_name(E v, const std::array<EnumName<E>, N>& table) {
+  for (const auto& [name, value] : table)
+    if (v == value) return name;
+  return "?";
+}
+
+template <class E, std::size_t N>
+std::vector<std::string> enum_names(const std::array<EnumName<E>, N>& table) {
+  std::vector<std::string> out;
+  for (const auto& entry : table) out.emplace_back(entry.name);
+  return out;
+}
+
+CapsuleConfig read_capsule(const Reader& rd, int i) {
+  CapsuleConfig c{};
+  c.shape = parse_enum(rd.get<std::string>("capsule", "shape", i), shape_names);
+  c.axes = rd.optional<Real3>("capsule", "axes", i);
+  c.base = parse_enum(rd.get<std::string>("capsule", "base", i), base_names);
+  c.level = static_cast<int>(rd.get<std::int64_t>("capsule", "level", i));
+  c.scheme = parse_enum(rd.get<std::string>("capsule", "scheme", i), scheme_names);
+  c.law = parse_enum(rd.get<std::string>("capsule", "law", i), law_names);
+  c.area_dilation = rd.optional<double>("capsule", "area_dilation", i);
+  const auto G = rd.optional<double>("capsule", "G", i);
+  const auto Ca = rd.optional<double>("capsule", "Ca", i);
+  c.G = G ? *G : *Ca / 3.0;  // validation guarantees exactly one of them
+  c.bending = rd.get<double>("capsule", "bending", i);
+  c.viscosity_ratio = rd.get<double>("capsule", "viscosity_ratio", i);
+  c.center = rd.get<Real3>("capsule", "center", i);
+  return c;
+}
+
+Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
+  Reader rd(r, seen);
+  Config cfg;
+  cfg.domain.size = rd.get<Real3>("domain", "size");
+  cfg.grid.cells = rd.get<Int3>("grid", "cells");
+  cfg.flow.Re = rd.get<double>("flow", "Re");
+  cfg.time.t_end = rd.get<double>("time", "t_end");
+  if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
+  cfg.output.every = rd.get<std::int64_t>("output", "every");
+  auto it = r.arrays.find("capsule");
+  const int n = it == r.arrays.end() ? 0 : static_cast<int>(it->second.size());
+  for (int i = 0; i < n; ++i) cfg.capsules.push_back(read_capsule(rd, i));
+  cfg.resolved = r;
+  return cfg;
+}
+
+// The smallest distance from the centroid to the membrane, for the wall check
+// (exact for sphere and axis-aligned ellipsoid; the biconcave disc is thinnest
+// at its centre but may be tilted, so only the centroid itself is checked).
+std::optional<double> half_thickness_along_y(const CapsuleConfig& c) {
+  switch (c.shape) {
+    case Shape::sphere: return 1.0;
+    case Shape::ellipsoid: return c.axes ? std::optional<double>((*c.axes)[1]) : std::nullopt;
+    case Shape::biconcave: return 0.0;
+  }
+  return std::nullopt;
+}
+
+void check_cross_keys(const Config& cfg) {
+  std::vector<std::string> problems;
+  const auto origin = [&](const std::string& s, const std::string& k, int i = -1) {
+    const Entry* e = cfg.resolved.find(s, k, i);
+    return e ? e->origin : cfg.resolved.source;
+  };
+  if (cfg.time.dt && *cfg.time.dt > cfg.time.t_end)
+    problems.push_back(fmt::format("{}: time.dt = {} exceeds time.t_end = {}", origin("time", "dt"),
+                                   format_real(*cfg.time.dt), format_real(cfg.time.t_end)));
+  const double half_ly = 0.5 * cfg.domain.size[1];
+  for (std::size_t i = 0; i < cfg.capsules.size(); ++i) {
+    const auto& c = cfg.capsules[i];
+    const double y = c.center[1];
+    const double r = half_thickness_along_y(c).value_or(0.0);
+    if (std::abs(y) + r >= half_ly)
+      problems.push_back(fmt::format(
+          "{}: capsule[{}].center y = {} puts the capsule (half-height {} along y) through a wall; "
+          "walls are at y = +-{} (domain.size[1] / 2)",
+          origin("capsule", "center", static_cast<int>(i)), i, format_real(y), format_real(r), format_real(half_ly)));
+  }
+  if (problems.empty()) return;
+  std::string msg = fmt::format("{} problem{} in {}:", problems.size(), problems.size() == 1 ? "" : "s",
+                                cfg.resolved.source);
+  for (const auto& p : problems) msg += "\n  " + p;
+  throw ConfigError(msg);
+}
+
+}  // namespace
+
+Config build(const ResolvedConfig& resolved) {
+  Config cfg = read_all(resolved, nullptr);
+  check_cross_keys(cfg);
+  return cfg;
+}
+
+std::vector<std::string> keys_read_by_build(const ResolvedConfig& resolved) {
+  std::set<std::string> seen;
+  read_all(resolved, &seen);
+  return {seen.begin(), seen.end()};
+}
+
+const char* to_string(Shape v) { return enum_name(v, shape_names); }
+const char* to_string(MeshBase v) { return enum_name(v, base_names); }
+const char* to_string(Scheme v) { return enum_name(v, scheme_names); }
+const char* to_string(Law v) { return enum_name(v, law_names); }
+
+std::map<std::string, std::vector<std::string>> enum_choices() {
+  return {{"capsule.shape", enum_names(shape_names)},
+          {"capsule.base", enum_names(base_names)},
+          {"capsule.scheme", enum_names(scheme_names)},
+          {"capsule.law", enum_names(law_names)}};
+}
+
+}  // namespace capsflow::config

@@ -1,0 +1,104 @@
+#pragma once
+// The typed configuration that the simulation reads, built from a validated
+// ResolvedConfig after the checks that involve several keys (a capsule must
+// fit between the walls, dt must not exceed t_end, ...).
+//
+// Units (dimensionless, as in the paper): lengths in a (capsule radius),
+// time in 1/shear rate, viscosity in units of the outer viscosity.
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "capsflow/config/resolved.hpp"
+
+namespace capsflow::config {
+
+enum class Shape { sphere, ellipsoid, biconcave };
+enum class MeshBase { icosahedron, octahedron };
+enum class Scheme { modified_loop, loop, paper };
+enum class Law { neo_hookean, skalak };
+
+template <class E>
+struct EnumName {
+  const char* name;
+  E value;
+};
+// The config spelling of each enumerator (the schema's choices must match;
+// a test checks it).
+inline constexpr std::array<EnumName<Shape>, 3> shape_names{
+    {{"sphere", Shape::sphere}, {"ellipsoid", Shape::ellipsoid}, {"biconcave", Shape::biconcave}}};
+inline constexpr std::array<EnumName<MeshBase>, 2> base_names{
+    {{"icosahedron", MeshBase::icosahedron}, {"octahedron", MeshBase::octahedron}}};
+inline constexpr std::array<EnumName<Scheme>, 3> scheme_names{
+    {{"modified_loop", Scheme::modified_loop}, {"loop", Scheme::loop}, {"paper", Scheme::paper}}};
+inline constexpr std::array<EnumName<Law>, 2> law_names{
+    {{"neo_hookean", Law::neo_hookean}, {"skalak", Law::skalak}}};
+
+struct DomainConfig {
+  Real3 size;  // Lx, Ly, Lz [a]
+};
+
+struct GridConfig {
+  Int3 cells;  // Nx, Ny, Nz
+};
+
+struct FlowConfig {
+  double Re;  // rho * shear rate * a^2 / mu; 0 = Stokes
+};
+
+struct TimeConfig {
+  double t_end;               // [1/shear rate]
+  std::optional<double> dt;   // [1/shear rate]; nullopt = automatic estimate
+};
+
+struct OutputConfig {
+  std::int64_t every;  // steps between time-series rows
+};
+
+struct CapsuleConfig {
+  Shape shape;
+  std::optional<Real3> axes;  // ellipsoid semi-axes [a]
+  MeshBase base;
+  int level;
+  Scheme scheme;
+  Law law;
+  std::optional<double> area_dilation;  // Skalak C
+  double G;                // the paper's mu * shear rate * a / (E h)
+  double bending;          // the paper's kappa_B / (a^2 E h)
+  double viscosity_ratio;  // lambda = mu_in / mu_out
+  Real3 center;            // initial centroid [a]
+
+  // Ca = mu * shear rate * a / G_s = 3 G, because E h = 3 G_s for the
+  // paper's thin neo-Hookean shell (method notes 7.2, 7.5).
+  double Ca() const { return 3.0 * G; }
+  // Bending modulus in units of G_s a^2: kappa_B / (a^2 G_s) = 3 kappa_hat.
+  double bending_over_Gs() const { return 3.0 * bending; }
+};
+
+struct Config {
+  DomainConfig domain;
+  GridConfig grid;
+  FlowConfig flow;
+  TimeConfig time;
+  OutputConfig output;
+  std::vector<CapsuleConfig> capsules;
+  ResolvedConfig resolved;  // what the typed values came from, with origins
+};
+
+// Builds the typed config; throws ConfigError listing every cross-key problem.
+Config build(const ResolvedConfig& resolved);
+
+// Keys read while building (section.key), to prove the builder covers the schema.
+std::vector<std::string> keys_read_by_build(const ResolvedConfig& resolved);
+
+const char* to_string(Shape);
+const char* to_string(MeshBase);
+const char* to_string(Scheme);
+const char* to_string(Law);
+
+// "section.key" -> the spellings of the enum it maps to.
+std::map<std::string, std::vector<std::string>> enum_choices();
+
+}  // namespace capsflow::config

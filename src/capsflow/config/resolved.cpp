@@ -1,0 +1,116 @@
+#include "capsflow/config/resolved.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdint>
+
+#include "capsflow/config/schema.hpp"
+
+namespace capsflow::config {
+
+const Entry* ResolvedConfig::find(const std::string& section, const std::string& key, int index) const {
+  const Table* table = nullptr;
+  if (index < 0) {
+    auto it = sections.find(section);
+    if (it != sections.end()) table = &it->second;
+  } else {
+    auto it = arrays.find(section);
+    if (it != arrays.end() && static_cast<std::size_t>(index) < it->second.size()) table = &it->second[index];
+  }
+  if (!table) return nullptr;
+  auto kt = table->find(key);
+  return kt == table->end() ? nullptr : &kt->second;
+}
+
+namespace {
+
+void write_table(std::string& out, const SectionSpec& spec, const Table& table) {
+  for (const auto& key : spec.keys) {
+    auto it = table.find(key.name);
+    if (it == table.end()) continue;
+    std::string comment = key.description;
+    if (!key.unit.empty() && key.unit != "1") comment = fmt::format("[{}] {}", key.unit, comment);
+    if (it->second.is_default) comment += " (default)";
+    out += fmt::format("{} = {}  # {}\n", key.name, toml_literal(it->second.value), comment);
+  }
+}
+
+}  // namespace
+
+std::string ResolvedConfig::to_toml() const {
+  std::string out = fmt::format(
+      "# capsflow configuration, schema version {}, resolved from {}\n"
+      "# Every key that applies is listed; \"(default)\" marks values not given.\n",
+      schema_version, source);
+  for (const auto& spec : schema()) {
+    if (spec.is_array) {
+      auto it = arrays.find(spec.name);
+      if (it == arrays.end()) continue;
+      for (const auto& table : it->second) {
+        out += fmt::format("\n[[{}]]\n", spec.name);
+        write_table(out, spec, table);
+      }
+    } else {
+      auto it = sections.find(spec.name);
+      if (it == sections.end()) continue;
+      out += fmt::format("\n[{}]\n", spec.name);
+      write_table(out, spec, it->second);
+    }
+  }
+  return out;
+}
+
+std::string ResolvedConfig::canonical() const {
+  std::string out;
+  const auto emit = [&out](const SectionSpec& spec, const Table& table, const std::string& label) {
+    for (const auto& key : spec.keys)
+      if (auto it = table.find(key.name); it != table.end())
+        out += fmt::format("{}.{} = {}\n", label, key.name, toml_literal(it->second.value));
+  };
+  for (const auto& spec : schema()) {
+    if (spec.is_array) {
+      if (auto it = arrays.find(spec.name); it != arrays.end())
+        for (std::size_t i = 0; i < it->second.size(); ++i) emit(spec, it->second[i], fmt::format("{}[{}]", spec.name, i));
+    } else if (auto it = sections.find(spec.name); it != sections.end()) {
+      emit(spec, it->second, spec.name);
+    }
+  }
+  return out;
+}
+
+std::string ResolvedConfig::fingerprint() const {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a offset basis
+  for (unsigned char c : canonical()) {
+    h ^= c;
+    h *= 1099511628211ull;  // FNV prime
+  }
+  return fmt::format("{:016x}", h);
+}
+
+namespace {
+bool same_values(const Table& a, const Table& b) {
+  if (a.size() != b.size()) return false;
+  for (const auto& [k, e] : a) {
+    auto it = b.find(k);
+    if (it == b.end() || !(it->second.value == e.value)) return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool ResolvedConfig::operator==(const ResolvedConfig& other) const {
+  if (sections.size() != other.sections.size() || arrays.size() != other.arrays.size()) return false;
+  for (const auto& [name, t] : sections) {
+    auto it = other.sections.find(name);
+    if (it == other.sections.end() || !same_values(t, it->second)) return false;
+  }
+  for (const auto& [name, v] : arrays) {
+    auto it = other.arrays.find(name);
+    if (it == other.arrays.end() || it->second.size() != v.size()) return false;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!same_values(v[i], it->second[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace capsflow::config

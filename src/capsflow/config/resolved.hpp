@@ -1,0 +1,45 @@
+#pragma once
+// A configuration after validation: every key of the schema that applies has
+// a value (given or default), each remembering where it came from so that
+// later checks can name the file and line or the --set override.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "capsflow/config/value.hpp"
+
+namespace capsflow::config {
+
+struct Entry {
+  Value value;
+  std::string origin;  // "case.toml:7:9", "--set grid.cells=[96,96,96]" or "default"
+  bool is_default = false;
+};
+
+using Table = std::map<std::string, Entry>;
+
+struct ResolvedConfig {
+  std::string source;                                  // file name, or a description of the built-in case
+  std::map<std::string, Table> sections;               // [name]
+  std::map<std::string, std::vector<Table>> arrays;    // [[name]]
+
+  // The entry of `key` in section `section` (item `index` of an array section),
+  // or nullptr when absent.
+  const Entry* find(const std::string& section, const std::string& key, int index = -1) const;
+
+  // TOML text in schema order, each key commented with unit and description;
+  // loading it gives back the same configuration.
+  std::string to_toml() const;
+
+  // "section.key = literal" lines in schema order (capsules as capsule[i].key):
+  // the values alone, independent of file name, layout, comments and origins.
+  std::string canonical() const;
+  // 64-bit FNV-1a hash of canonical(), printed as 16 hex digits; a checkpoint
+  // carries it so that it is never resumed under another configuration.
+  std::string fingerprint() const;
+
+  bool operator==(const ResolvedConfig& other) const;  // values only, not origins
+};
+
+}  // namespace capsflow::config

@@ -1,0 +1,162 @@
+#include "capsflow/config/schema.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "capsflow/core/text.hpp"
+
+namespace capsflow::config {
+
+bool Range::contains(double x) const {
+  if (min && (min_open ? !(x > *min) : !(x >= *min))) return false;
+  if (max && (max_open ? !(x < *max) : !(x <= *max))) return false;
+  return std::isfinite(x);  // NaN and infinities are never physical inputs
+}
+
+std::string Range::describe() const {
+  // Plain shortest form for messages: "> 0", "8 <= x <= 4096".
+  if (min && max)
+    return fmt::format("{} {} x {} {}", *min, min_open ? "<" : "<=", max_open ? "<" : "<=", *max);
+  if (min) return fmt::format("{} {}", min_open ? ">" : ">=", *min);
+  if (max) return fmt::format("{} {}", max_open ? "<" : "<=", *max);
+  return "finite";
+}
+
+const KeySpec* SectionSpec::find(std::string_view key) const {
+  for (const auto& k : keys)
+    if (k.name == key) return &k;
+  return nullptr;
+}
+
+std::vector<std::string> SectionSpec::key_names() const {
+  std::vector<std::string> out;
+  for (const auto& k : keys) out.push_back(k.name);
+  return out;
+}
+
+namespace {
+
+Range positive() { return Range{0.0, std::nullopt, true, false}; }
+Range non_negative() { return Range{0.0, std::nullopt, false, false}; }
+Range closed(double lo, double hi) { return Range{lo, hi, false, false}; }
+
+std::vector<SectionSpec> make_schema() {
+  std::vector<SectionSpec> s;
+
+  s.push_back({"domain", false,
+               "The fluid box, periodic in x and z, bounded by walls at y = -Ly/2 and y = +Ly/2 that move "
+               "with velocities -Ly/2 and +Ly/2 along x (unit shear rate).",
+               {{"size", Kind::real3, "a", "Box lengths Lx, Ly, Lz.", Value{Real3{10.0, 10.0, 10.0}},
+                 positive(), {}, std::nullopt, false, "",
+                 "The box is centred on the origin: x in [-Lx/2, Lx/2), y in [-Ly/2, Ly/2], z in [-Lz/2, Lz/2)."}}});
+
+  s.push_back({"grid", false, "The staggered (MAC) fluid grid.",
+               {{"cells", Kind::integer3, "", "Cells Nx, Ny, Nz along x, y, z (any size, not only powers of two).",
+                 Value{Int3{64, 64, 64}}, closed(8, 4096), {}, std::nullopt, false, "",
+                 "The grid spacing is L/N in each direction; the paper uses equal spacings."}}});
+
+  s.push_back({"flow", false, "The suspending fluid.",
+               {{"Re", Kind::real, "1", "Reynolds number rho * shear rate * a^2 / mu; 0 solves Stokes flow.",
+                 Value{0.0}, non_negative(), {}, std::nullopt, false, "", ""}}});
+
+  s.push_back({"time", false, "Time stepping. Time is measured in units of 1/shear rate.",
+               {{"t_end", Kind::real, "1/shear rate", "Simulated time at which the run stops.", Value{10.0},
+                 positive(), {}, std::nullopt, false, "", ""},
+                {"dt", Kind::real_or_auto, "1/shear rate",
+                 "Time step, or \"auto\" for the stable-step estimate from membrane stiffness and grid spacing.",
+                 Value{std::string("auto")}, positive(), {}, std::nullopt, false, "", ""}}});
+
+  s.push_back({"output", false, "Time-series output; per-output sections (fields, membranes) add to it.",
+               {{"every", Kind::integer, "steps", "Steps between two rows of the time series.",
+                 Value{std::int64_t{100}}, closed(1, 1e12), {}, std::nullopt, false, "", ""}}});
+
+  const Condition is_ellipsoid{"shape", "ellipsoid"};
+  const Condition is_skalak{"law", "skalak"};
+  s.push_back(
+      {"capsule", true,
+       "One capsule per [[capsule]] table; zero or more. Lengths in units of the capsule radius a.",
+       {{"shape", Kind::choice, "", "Initial (and reference) shape.", Value{std::string("sphere")}, {},
+         {"sphere", "ellipsoid", "biconcave"}, std::nullopt, false, "",
+         "biconcave is the Evans-Fung red blood cell shape."},
+        {"axes", Kind::real3, "a", "Semi-axes of the ellipsoid along x, y, z.", std::nullopt, positive(), {},
+         is_ellipsoid, true, "", ""},
+        {"base", Kind::choice, "", "Base polyhedron of the geodesic control mesh.",
+         Value{std::string("icosahedron")}, {}, {"icosahedron", "octahedron"}, std::nullopt, false, "",
+         "Elements: 20*4^level (icosahedron: 1280, 5120, 20480) or 8*4^level (octahedron: 2048, 8192, 32768)."},
+        {"level", Kind::integer, "", "Number of uniform refinements of the base polyhedron.",
+         Value{std::int64_t{4}}, closed(0, 7), {}, std::nullopt, false, "", ""},
+        {"scheme", Kind::choice, "", "Subdivision surface evaluated for geometry and forces.",
+         Value{std::string("modified_loop")}, {}, {"modified_loop", "loop", "paper"}, std::nullopt, false, "",
+         "loop: original Loop (1987); modified_loop: Loop's bounded-curvature scheme (MSR-TR-2001-24); "
+         "paper: the hybrid evaluation the paper describes (docs/method notes, section 5.4)."},
+        {"law", Kind::choice, "", "In-plane constitutive law.", Value{std::string("neo_hookean")}, {},
+         {"neo_hookean", "skalak"}, std::nullopt, false, "", ""},
+        {"area_dilation", Kind::real, "1", "Skalak area-dilation parameter C.", Value{1.0}, positive(), {},
+         is_skalak, false, "", ""},
+        {"G", Kind::real, "1",
+         "The paper's dimensionless shear rate mu * shear rate * a / (E h); default 0.1 if Ca is not given.",
+         Value{0.1}, positive(), {}, std::nullopt, false, "Ca", "G = Ca / 3, since E h = 3 G_s."},
+        {"Ca", Kind::real, "1", "Capillary number mu * shear rate * a / G_s (G_s: 2-D shear modulus); Ca = 3 G.",
+         std::nullopt, positive(), {}, std::nullopt, false, "G", "Give G or Ca, not both."},
+        {"bending", Kind::real, "1", "The paper's bending modulus kappa_B / (a^2 E h) (= kappa_B / (3 a^2 G_s)).",
+         Value{0.01}, non_negative(), {}, std::nullopt, false, "", ""},
+        {"viscosity_ratio", Kind::real, "1", "Inner over outer viscosity, lambda.", Value{1.0}, positive(), {},
+         std::nullopt, false, "", ""},
+        {"center", Kind::real3, "a", "Initial centroid.", Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt,
+         false, "", "x and z are periodic; y must keep the capsule inside the walls."}}});
+  return s;
+}
+
+}  // namespace
+
+const std::vector<SectionSpec>& schema() {
+  static const std::vector<SectionSpec> s = make_schema();
+  return s;
+}
+
+const SectionSpec* find_section(std::string_view name) {
+  for (const auto& sec : schema())
+    if (sec.name == name) return &sec;
+  return nullptr;
+}
+
+std::vector<std::string> section_names() {
+  std::vector<std::string> out;
+  for (const auto& sec : schema()) out.push_back(sec.name);
+  return out;
+}
+
+std::string check_allowed(const KeySpec& key, const Value& value) {
+  auto range_msg = [&] { return fmt::format("must be {}", key.range.describe()); };
+  switch (key.kind) {
+    case Kind::choice: {
+      const auto& s = std::get<std::string>(value);
+      for (const auto& c : key.choices)
+        if (c == s) return "";
+      std::vector<std::string> quoted;
+      for (const auto& c : key.choices) quoted.push_back("\"" + c + "\"");
+      return "must be one of " + join_alternatives(quoted);
+    }
+    case Kind::real:
+      return key.range.contains(std::get<double>(value)) ? "" : range_msg();
+    case Kind::integer:
+      return key.range.contains(static_cast<double>(std::get<std::int64_t>(value))) ? "" : range_msg();
+    case Kind::real_or_auto:
+      if (std::holds_alternative<std::string>(value)) return "";
+      return key.range.contains(std::get<double>(value)) ? "" : range_msg() + " or \"auto\"";
+    case Kind::real3:
+      for (double x : std::get<Real3>(value))
+        if (!key.range.contains(x)) return "every component " + range_msg();
+      return "";
+    case Kind::integer3:
+      for (auto x : std::get<Int3>(value))
+        if (!key.range.contains(static_cast<double>(x))) return "every component " + range_msg();
+      return "";
+    case Kind::boolean:
+      return "";
+  }
+  return "";
+}
+
+}  // namespace capsflow::config

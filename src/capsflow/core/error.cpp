@@ -1,0 +1,15 @@
+#include "capsflow/core/error.hpp"
+
+namespace capsflow {
+
+const char* category_name(ErrorCategory c) {
+  switch (c) {
+    case ErrorCategory::config: return "config error";
+    case ErrorCategory::io: return "io error";
+    case ErrorCategory::numerical: return "numerical error";
+    case ErrorCategory::unsupported: return "not available";
+  }
+  return "error";
+}
+
+}  // namespace capsflow

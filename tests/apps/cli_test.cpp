@@ -1,0 +1,165 @@
+// The command line as a user meets it: the real binary, its exit codes and
+// messages. Catches: bad input that exits 0, aborts or stack traces instead
+// of messages, a run directory missing its files, and overwritten runs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Result capsflow(const std::string& args) {
+  const std::string cmd = std::string(CAPSFLOW_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return {-1, "popen failed"};
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("capsflow_cli_" + std::to_string(getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir;
+};
+
+// TOML text without comments and blank lines: the values a config sets.
+std::string values_only(const std::string& toml) {
+  std::istringstream in(toml);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find('#'));
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    if (!line.empty()) out += line + "\n";
+  }
+  return out;
+}
+
+#define EXPECT_OUTPUT_HAS(result, text) \
+  EXPECT_NE((result).output.find(text), std::string::npos) << "missing '" << (text) << "' in:\n" << (result).output
+
+}  // namespace
+
+TEST_F(Cli, VersionHelpInfo) {
+  auto v = capsflow("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_OUTPUT_HAS(v, "capsflow 0.");
+  auto h = capsflow("--help");
+  EXPECT_EQ(h.code, 0);
+  for (const char* sub : {"run", "resume", "info", "config"}) EXPECT_OUTPUT_HAS(h, sub);
+  auto i = capsflow("info");
+  EXPECT_EQ(i.code, 0);
+  for (const char* lib : {"git", "fftw-3", "hdf5", "openmp", "threads"}) EXPECT_OUTPUT_HAS(i, lib);
+  EXPECT_NE(capsflow("").code, 0) << "no subcommand must not succeed silently";
+}
+
+TEST_F(Cli, TypoedKeyFails) {
+  auto r = capsflow("run --dry-run " + write("typo.toml", "[grid]\ncels = [64, 64, 64]\n") + " --out " + (dir / "r").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT_HAS(r, "typo.toml:2:1: grid.cels: unknown key; did you mean 'cells'?");
+  EXPECT_FALSE(fs::exists(dir / "r")) << "a failed validation must not leave a run directory";
+}
+
+TEST_F(Cli, WrongTypeFails) {
+  auto r = capsflow("run --dry-run " + write("type.toml", "[flow]\nRe = \"low\"\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT_HAS(r, "type.toml:2:6: flow.Re: must be a number (got the string \"low\")");
+}
+
+TEST_F(Cli, OutOfRangeFails) {
+  auto r = capsflow("run --dry-run " + write("range.toml", "[[capsule]]\nG = -0.1\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT_HAS(r, "range.toml:2:5: capsule[0].G = -0.1: must be > 0");
+}
+
+TEST_F(Cli, MissingFileFails) {
+  auto r = capsflow("run --dry-run " + (dir / "nope.toml").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_OUTPUT_HAS(r, "cannot read configuration file");
+  EXPECT_OUTPUT_HAS(r, "nope.toml");
+}
+
+TEST_F(Cli, BadOverrideFails) {
+  auto r = capsflow("run --dry-run --set capsule[0].level=12");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT_HAS(r, "--set capsule[0].level=12: capsule[0].level = 12: must be 0 <= x <= 7");
+  EXPECT_NE(capsflow("run --dry-run --threads 0").code, 0);
+}
+
+TEST_F(Cli, DryRunOfTheDefaultCaseMakesACompleteRunDirectory) {
+  const fs::path out = dir / "demo";
+  auto r = capsflow("run --dry-run --out " + out.string() + " --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT_HAS(r, "5120 elements");
+  for (const char* f : {"config.toml", "log.txt", "plan.txt", "summary.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(read(out / "summary.json").find("\"status\": \"planned\""), std::string::npos);
+  EXPECT_NE(read(out / "log.txt").find("1 OpenMP threads"), std::string::npos);
+  // The written config is a complete, valid configuration of the same case.
+  auto again = capsflow("config show " + (out / "config.toml").string());
+  EXPECT_EQ(again.code, 0) << again.output;
+  auto builtin = capsflow("config show");
+  EXPECT_EQ(values_only(again.output), values_only(builtin.output));
+
+  auto twice = capsflow("run --dry-run --out " + out.string());
+  EXPECT_EQ(twice.code, 3);
+  EXPECT_OUTPUT_HAS(twice, "already exists");
+  EXPECT_EQ(capsflow("run --dry-run --force --set flow.Re=0.01 --out " + out.string()).code, 0);
+  EXPECT_NE(read(out / "config.toml").find("Re = 0.01"), std::string::npos);
+}
+
+TEST_F(Cli, RunWithoutDryRunSaysWhatIsMissing) {
+  auto r = capsflow("run --out " + (dir / "r").string());
+  EXPECT_EQ(r.code, 5);
+  EXPECT_OUTPUT_HAS(r, "--dry-run");
+  EXPECT_FALSE(fs::exists(dir / "r"));
+}
+
+TEST_F(Cli, ResumeFailsClearly) {
+  auto none = capsflow("resume " + (dir / "missing").string());
+  EXPECT_EQ(none.code, 3);
+  EXPECT_OUTPUT_HAS(none, "does not exist");
+  ASSERT_EQ(capsflow("run --dry-run --out " + (dir / "r").string()).code, 0);
+  auto r = capsflow("resume " + (dir / "r").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_OUTPUT_HAS(r, "no checkpoint");
+}
+
+TEST_F(Cli, ConfigExplain) {
+  auto t = capsflow("config explain");
+  EXPECT_EQ(t.code, 0);
+  EXPECT_OUTPUT_HAS(t, "viscosity_ratio = 1.0");
+  auto m = capsflow("config explain --format markdown");
+  EXPECT_EQ(m.code, 0);
+  EXPECT_OUTPUT_HAS(m, "| `cells` |");
+  EXPECT_NE(capsflow("config explain --format html").code, 0);
+}

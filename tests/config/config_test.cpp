@@ -1,0 +1,121 @@
+// Catches: typed values that differ from the validated ones (G/Ca factor,
+// dt "auto"), cross-key problems let through (capsule through a wall, dt >
+// t_end), resolved configs that do not load back identically, schema keys the
+// builder forgets to read, and a shipped default example that has drifted
+// from the built-in default case.
+#include "capsflow/config/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "capsflow/config/loader.hpp"
+#include "capsflow/config/schema.hpp"
+#include "capsflow/core/error.hpp"
+
+using namespace capsflow;
+using namespace capsflow::config;
+
+namespace {
+Config build_text(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return build(load_string(text, "case.toml", overrides));
+}
+std::string build_error(const std::string& text) {
+  try {
+    build_text(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  return "";
+}
+}  // namespace
+
+TEST(Build, DefaultCase) {
+  const Config c = build(builtin_default());
+  EXPECT_EQ(c.domain.size, (Real3{10.0, 10.0, 10.0}));
+  EXPECT_EQ(c.grid.cells, (Int3{64, 64, 64}));
+  EXPECT_EQ(c.flow.Re, 0.0);
+  EXPECT_FALSE(c.time.dt.has_value()) << "dt = \"auto\" must map to no fixed step";
+  ASSERT_EQ(c.capsules.size(), 1u);
+  const auto& cap = c.capsules[0];
+  EXPECT_EQ(cap.shape, Shape::sphere);
+  EXPECT_EQ(cap.scheme, Scheme::modified_loop);
+  EXPECT_EQ(cap.law, Law::neo_hookean);
+  EXPECT_EQ(cap.G, 0.1);
+  EXPECT_NEAR(cap.Ca(), 0.3, 1e-15);
+  EXPECT_NEAR(cap.bending_over_Gs(), 0.03, 1e-15);  // method notes T-DIM-1
+  EXPECT_FALSE(cap.area_dilation.has_value());
+}
+
+TEST(Build, CaIsThreeG) {
+  const Config c = build_text("[[capsule]]\nCa = 0.6\n[time]\ndt = 0.001\n");
+  EXPECT_NEAR(c.capsules[0].G, 0.2, 1e-15);
+  ASSERT_TRUE(c.time.dt.has_value());
+  EXPECT_EQ(*c.time.dt, 0.001);
+}
+
+TEST(Build, CapsuleThroughTheWallIsRejected) {
+  const auto msg = build_error("[domain]\nsize = [10, 4, 10]\n[[capsule]]\ncenter = [0, 1.5, 0]\n");
+  EXPECT_NE(msg.find("capsule[0].center y = 1.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("walls are at y = +-2.0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("case.toml:4:10"), std::string::npos) << msg;
+  // Exactly touching is rejected too; just inside is accepted.
+  EXPECT_THROW(build_text("[domain]\nsize = [10, 4, 10]\n[[capsule]]\ncenter = [0, -1.0, 0]\n"), ConfigError);
+  EXPECT_NO_THROW(build_text("[domain]\nsize = [10, 4, 10]\n[[capsule]]\ncenter = [0, -0.99, 0]\n"));
+  // An ellipsoid uses its y semi-axis.
+  EXPECT_THROW(build_text("[domain]\nsize = [10, 4, 10]\n[[capsule]]\nshape = \"ellipsoid\"\naxes = [1, 1.5, 1]\n"
+                          "center = [0, 0.6, 0]\n"),
+               ConfigError);
+}
+
+TEST(Build, DtLongerThanTheRunIsRejected) {
+  const auto msg = build_error("[time]\nt_end = 1\ndt = 2\n");
+  EXPECT_NE(msg.find("time.dt = 2.0 exceeds time.t_end = 1.0"), std::string::npos) << msg;
+}
+
+TEST(Build, ReadsEveryKeyOfTheSchema) {
+  // A capsule with every conditional key switched on, so all keys are present.
+  const auto r = load_string("[[capsule]]\nshape = \"ellipsoid\"\naxes = [1, 1, 1]\nlaw = \"skalak\"\n", "case.toml");
+  const auto read = keys_read_by_build(r);
+  for (const auto& sec : schema())
+    for (const auto& key : sec.keys)
+      EXPECT_TRUE(std::find(read.begin(), read.end(), sec.name + "." + key.name) != read.end())
+          << sec.name << "." << key.name << " is in the schema but never read into Config";
+}
+
+TEST(Resolved, WrittenConfigLoadsBackIdentically) {
+  const std::vector<std::string> cases{
+      "",
+      "[[capsule]]\n",
+      "[[capsule]]\nCa = 0.3\nshape = \"ellipsoid\"\naxes = [1.5, 0.75, 1]\n[[capsule]]\nlaw = \"skalak\"\n"
+      "area_dilation = 50\ncenter = [0.1, 0.2, 0.30000000000000004]\n[time]\ndt = 0.000123456789\n",
+  };
+  for (const auto& text : cases) {
+    const auto first = load_string(text, "case.toml");
+    const auto again = load_string(first.to_toml(), "config.toml");
+    EXPECT_TRUE(first == again) << first.to_toml();
+    EXPECT_EQ(first.fingerprint(), again.fingerprint());
+    EXPECT_EQ(first.canonical(), again.canonical());
+  }
+}
+
+TEST(Resolved, FingerprintChangesWithAnyValue) {
+  const auto a = load_string("[[capsule]]\n", "a.toml");
+  const auto b = load_string("[[capsule]]\nG = 0.1\n", "b.toml");  // same values, given explicitly
+  const auto c = load_string("[[capsule]]\nG = 0.10000000000000002\n", "c.toml");
+  EXPECT_EQ(a.fingerprint(), b.fingerprint());
+  EXPECT_NE(a.fingerprint(), c.fingerprint());
+  EXPECT_EQ(a.fingerprint().size(), 16u);
+}
+
+TEST(Examples, DefaultTomlIsTheBuiltInDefaultCase) {
+  std::ifstream in(std::string(CAPSFLOW_SOURCE_DIR) + "/examples/default.toml");
+  ASSERT_TRUE(in) << "examples/default.toml missing";
+  std::stringstream buf;
+  buf << in.rdbuf();
+  EXPECT_TRUE(load_string(buf.str(), "examples/default.toml") == builtin_default())
+      << "examples/default.toml has drifted from the built-in default case";
+}
