@@ -24,3 +24,12 @@ capsflow_test(test_progress LABEL unit SOURCES io/progress_test.cpp LIBS capsflo
 capsflow_test(test_case_plan LABEL unit SOURCES apps/case_plan_test.cpp LIBS capsflow_app)
 capsflow_test(test_cli LABEL integration SOURCES apps/cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_cli capsflow)
+
+capsflow_test(test_tri_mesh LABEL unit SOURCES mesh/tri_mesh_test.cpp LIBS capsflow_mesh)
+capsflow_test(test_geodesic LABEL unit SOURCES mesh/geodesic_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_mesh_io LABEL unit SOURCES mesh/mesh_io_test.cpp LIBS capsflow_mesh)
+capsflow_test(test_shapes LABEL unit SOURCES mesh/shapes_test.cpp LIBS capsflow_mesh)
+capsflow_test(test_loop_rules LABEL unit SOURCES subdivision/loop_rules_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_box_spline LABEL unit SOURCES subdivision/box_spline_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_subdivision_matrix LABEL unit SOURCES subdivision/subdivision_matrix_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_limit_evaluation LABEL unit SOURCES subdivision/limit_evaluation_test.cpp LIBS capsflow_subdivision)

@@ -11,3 +11,12 @@ target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_opti
 
 add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
+
+add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp)
+target_link_libraries(capsflow_mesh PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
+
+add_library(capsflow_subdivision STATIC
+  subdivision/loop_rules.cpp subdivision/box_spline.cpp subdivision/patch.cpp subdivision/limit_evaluation.cpp
+  subdivision/subdivision_matrix.cpp subdivision/quadrature.cpp subdivision/stencils.cpp subdivision/surface_geometry.cpp
+  subdivision/refine.cpp)
+target_link_libraries(capsflow_subdivision PUBLIC capsflow_mesh Eigen3::Eigen PRIVATE capsflow_options OpenMP::OpenMP_CXX)

@@ -1,0 +1,62 @@
+#include "capsflow/subdivision/surface_geometry.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace capsflow::subdivision {
+
+PointGeometry point_geometry(const SurfaceJet& j) {
+  PointGeometry g;
+  g.x = j.x;
+  const Vec3 m = cross(j.a1, j.a2);
+  g.J = norm(m);
+  g.n = m / g.J;
+  const double g11 = dot(j.a1, j.a1), g12 = dot(j.a1, j.a2), g22 = dot(j.a2, j.a2);
+  const double det = g11 * g22 - g12 * g12;
+  const double b11 = dot(j.a11, g.n), b12 = dot(j.a12, g.n), b22 = dot(j.a22, g.n);
+  // kappa_m = (1/2) g^{ab} b_ab with g^{-1} = [g22 -g12; -g12 g11] / det.
+  g.kappa_m = 0.5 * (g22 * b11 - 2.0 * g12 * b12 + g11 * b22) / det;
+  g.gaussian = (b11 * b22 - b12 * b12) / det;
+  return g;
+}
+
+SurfaceIntegrals integrate(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets) {
+  SurfaceIntegrals r;
+  Vec3 first_moment;
+  for (int p = 0; p < s.point_count(); ++p) {
+    const Vec3 m = cross(jets[p].a1, jets[p].a2);  // n dA per unit parametric area
+    const Vec3& x = jets[p].x;
+    const double w = s.weight(p);
+    r.area += w * norm(m);
+    r.volume += w * dot(x, m) / 3.0;                 // V = (1/3) closed-surface integral of x . n
+    first_moment += w * 0.5 * Vec3{x.x * x.x * m.x, x.y * x.y * m.y, x.z * x.z * m.z};  // int x_i dV = (1/2) int x_i^2 n_i dA
+  }
+  r.centroid = first_moment / r.volume;
+  const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(r.area / (4.0 * std::numbers::pi), 1.5);
+  r.reduced_volume = r.volume / sphere_volume;
+  return r;
+}
+
+VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<Vec3>& control, Rules rules) {
+  VertexLimits out;
+  const int nv = topo.vertex_count();
+  out.position.resize(static_cast<std::size_t>(nv));
+  out.normal.resize(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) {
+    const auto ring = topo.ring(v);
+    const int n = static_cast<int>(ring.size());
+    const LimitMask lm = limit_mask(rules, n);
+    Vec3 x = lm.l0 * control[v], t1, t2;
+    for (int k = 0; k < n; ++k) {
+      const double phi = 2.0 * std::numbers::pi * k / n;
+      x += lm.l1 * control[ring[k]];
+      t1 += std::cos(phi) * control[ring[k]];  // tangent masks: ring counter-clockwise, so t1 x t2 is outward
+      t2 += std::sin(phi) * control[ring[k]];
+    }
+    out.position[v] = x;
+    out.normal[v] = normalized(cross(t1, t2));
+  }
+  return out;
+}
+
+}  // namespace capsflow::subdivision

@@ -1,0 +1,41 @@
+#pragma once
+// Differential geometry of the limit surface (method notes 6) and its
+// integrals: area, enclosed volume, centroid.
+//
+// Sign convention: n = a1 x a2 / |a1 x a2| points outward; the mean curvature
+// kappa_m = (1/2) g^{ab} b_ab is then -1/R on a sphere of radius R. H = -kappa_m
+// is the "positive for a sphere" mean curvature reported to users.
+#include <vector>
+
+#include "capsflow/core/vec3.hpp"
+#include "capsflow/mesh/tri_mesh.hpp"
+#include "capsflow/subdivision/stencils.hpp"
+
+namespace capsflow::subdivision {
+
+struct PointGeometry {
+  Vec3 x, n;             // position [a], outward unit normal
+  double J;              // |a1 x a2|, area per unit parametric area [a^2]
+  double kappa_m;        // mean curvature, -1/R on a sphere [1/a]
+  double gaussian;       // Gaussian curvature [1/a^2]
+};
+
+PointGeometry point_geometry(const SurfaceJet& jet);
+
+struct SurfaceIntegrals {
+  double area = 0;       // [a^2]
+  double volume = 0;     // enclosed, from the divergence theorem [a^3]
+  Vec3 centroid;         // of the enclosed volume [a]
+  double reduced_volume = 0;  // V / ((4 pi / 3) (A / 4 pi)^(3/2)); 1 for a sphere
+};
+
+SurfaceIntegrals integrate(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets);
+
+// Limit positions and outward normals at the control vertices, from the
+// limit masks (method notes 3.3); `rules` as the surface was made with.
+struct VertexLimits {
+  std::vector<Vec3> position, normal;
+};
+VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<Vec3>& control, Rules rules);
+
+}  // namespace capsflow::subdivision
