@@ -33,3 +33,5 @@ capsflow_test(test_loop_rules LABEL unit SOURCES subdivision/loop_rules_test.cpp
 capsflow_test(test_box_spline LABEL unit SOURCES subdivision/box_spline_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_subdivision_matrix LABEL unit SOURCES subdivision/subdivision_matrix_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_limit_evaluation LABEL unit SOURCES subdivision/limit_evaluation_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_surface_geometry LABEL unit SOURCES subdivision/surface_geometry_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_stencils LABEL unit SOURCES subdivision/stencils_test.cpp LIBS capsflow_subdivision OpenMP::OpenMP_CXX)

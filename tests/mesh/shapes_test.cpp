@@ -37,3 +37,16 @@ TEST(Shapes, EvansFungProfile) {
   EXPECT_NEAR(zmax / R0, 0.3282, 2e-3);  // the profile peaks near r = 0.7 R0
   EXPECT_NO_THROW(Topology(m.faces, static_cast<int>(m.vertices.size())));
 }
+
+TEST(Shapes, EvansFungCurvaturesMatchTheReferenceTable) {
+  // validation notes 2 (R0 = 1): r, H, K.
+  const double table[][3] = {{0.05, -1.860973, 3.462864}, {0.2, -1.403596, 1.917197}, {0.4, -0.535153, -0.040058},
+                             {0.6, 0.747717, -0.873031}, {0.8, 2.199579, 1.876641}, {0.95, 1.736133, 2.322676}};
+  for (const auto& row : table) {
+    const auto c = EvansFung::curvatures(row[0], 1.0);
+    EXPECT_NEAR(c.H, row[1], 2e-6) << row[0];
+    EXPECT_NEAR(c.K, row[2], 2e-6) << row[0];
+  }
+  const auto scaled = EvansFung::curvatures(0.8 * 2.0, 2.0);
+  EXPECT_NEAR(scaled.H, 2.199579 / 2.0, 1e-6);
+}

@@ -16,6 +16,14 @@ struct EvansFung {
   static constexpr double C0 = 0.207161, C2 = 2.002558, C4 = -1.122762;
   // Half-thickness z(r) for r <= R0.
   static double half_thickness(double r, double R0);
+  // Mean curvature H (1/R on a sphere of radius R, outward normal) and
+  // Gaussian curvature K of the upper surface at radius 0 < r < R0, from the
+  // surface-of-revolution formulas (meridional z'' / (1 + z'^2)^(3/2),
+  // circumferential z' / (r (1 + z'^2)^(1/2))).
+  struct Curvatures {
+    double H, K;
+  };
+  static Curvatures curvatures(double r, double R0);
 };
 TriMesh evans_fung(const TriMesh& unit_sphere, double R0);
 

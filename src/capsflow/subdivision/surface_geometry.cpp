@@ -37,14 +37,41 @@ SurfaceIntegrals integrate(const SurfaceStencils& s, const std::vector<SurfaceJe
   return r;
 }
 
-VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<Vec3>& control, Rules rules) {
+namespace {
+
+// True if an extraordinary vertex lies within two rings of regular vertex v,
+// i.e. among the points whose modified rules feed v's subdivision.
+bool near_extraordinary(const mesh::Topology& topo, int v) {
+  for (int w : topo.ring(v)) {
+    if (topo.valence(w) != 6) return true;
+    for (int x : topo.ring(w))
+      if (topo.valence(x) != 6) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
+                           const std::vector<Vec3>& control, Evaluation mode) {
   VertexLimits out;
   const int nv = topo.vertex_count();
   out.position.resize(static_cast<std::size_t>(nv));
   out.normal.resize(static_cast<std::size_t>(nv));
+  const Rules rules = rules_of(mode);
+  std::vector<mesh::Face> rotated = faces;  // incident faces turned so that the vertex comes first
   for (int v = 0; v < nv; ++v) {
     const auto ring = topo.ring(v);
     const int n = static_cast<int>(ring.size());
+    if (mode == Evaluation::modified_loop && n == 6 && near_extraordinary(topo, v)) {
+      const int f = topo.face_of(v, ring[0]);
+      rotated[f] = {v, ring[0], topo.opp(v, ring[0])};
+      const SurfaceJet j = evaluate_jet(limit_stencil(topo, rotated, f, 0.0, 0.0, mode), control);
+      rotated[f] = faces[f];
+      out.position[v] = j.x;
+      out.normal[v] = normalized(cross(j.a1, j.a2));
+      continue;
+    }
     const LimitMask lm = limit_mask(rules, n);
     Vec3 x = lm.l0 * control[v], t1, t2;
     for (int k = 0; k < n; ++k) {

@@ -31,11 +31,16 @@ struct SurfaceIntegrals {
 
 SurfaceIntegrals integrate(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets);
 
-// Limit positions and outward normals at the control vertices, from the
-// limit masks (method notes 3.3); `rules` as the surface was made with.
+// Limit positions and outward normals at the control vertices of the surface
+// of the given mode. From the limit masks (method notes 3.3) where they are
+// exact: every vertex for loop and paper, extraordinary vertices for all
+// modes. In modified_loop mode a regular vertex near an extraordinary one is
+// not covered by the regular mask (the modified edge rule reaches it), so it
+// is evaluated exactly at the corner of an incident element instead.
 struct VertexLimits {
   std::vector<Vec3> position, normal;
 };
-VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<Vec3>& control, Rules rules);
+VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
+                           const std::vector<Vec3>& control, Evaluation mode);
 
 }  // namespace capsflow::subdivision
