@@ -22,6 +22,7 @@ capsflow_test(test_run_log LABEL unit SOURCES io/run_log_test.cpp LIBS capsflow_
 capsflow_test(test_run_directory LABEL unit SOURCES io/run_directory_test.cpp LIBS capsflow_io)
 capsflow_test(test_progress LABEL unit SOURCES io/progress_test.cpp LIBS capsflow_io)
 capsflow_test(test_case_plan LABEL unit SOURCES apps/case_plan_test.cpp LIBS capsflow_app)
+capsflow_test(test_surface_command LABEL unit SOURCES apps/surface_command_test.cpp LIBS capsflow_app)
 capsflow_test(test_cli LABEL integration SOURCES apps/cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_cli capsflow)
 

@@ -7,6 +7,7 @@
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
 #include "commands.hpp"
+#include "surface_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,6 +56,25 @@ int dispatch(int argc, const char* const* argv) {
 
   app.add_subcommand("info", "Version, git revision, compiler, libraries, threads");
 
+  SurfaceOptions surf;
+  bool surf_json = false;
+  auto* surface = app.add_subcommand("surface", "Build a capsule surface and report its limit-surface geometry");
+  surface->add_option("--shape", surf.shape, "sphere, ellipsoid or biconcave (Evans-Fung)")
+      ->check(CLI::IsMember({"sphere", "ellipsoid", "biconcave"}))->capture_default_str();
+  surface->add_option("--base", surf.base, "Base polyhedron")->check(CLI::IsMember({"icosahedron", "octahedron"}))->capture_default_str();
+  surface->add_option("--level", surf.level, "Refinements of the base polyhedron")->check(CLI::Range(0, 8))->capture_default_str();
+  surface->add_option("--scheme", surf.scheme, "loop, paper or modified_loop")
+      ->check(CLI::IsMember({"loop", "paper", "modified_loop"}))->capture_default_str();
+  surface->add_option("--quadrature", surf.quadrature, "barycentre, three_point or six_point")
+      ->check(CLI::IsMember({"barycentre", "three_point", "six_point"}))->capture_default_str();
+  surface->add_option("--placement", surf.placement, "Vertex placement: central or recursive")
+      ->check(CLI::IsMember({"central", "recursive"}))->capture_default_str();
+  surface->add_option("--radius", surf.radius, "Radius (sphere), scale (ellipsoid) or rim radius R0 (biconcave), in a")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  surface->add_option("--axes", surf.axes, "Ellipsoid semi-axes (times --radius)")->expected(3)->delimiter(',');
+  surface->add_option("--mesh", surf.mesh_file, "Closed genus-0 OFF or OBJ mesh instead of a generated shape");
+  surface->add_flag("--json", surf_json, "Print JSON");
+
   auto* cfg = app.add_subcommand("config", "Inspect the configuration schema and resolved configurations");
   cfg->require_subcommand(1);
   std::string format = "text";
@@ -79,6 +99,10 @@ int dispatch(int argc, const char* const* argv) {
     return run_case(run_opt);
   }
   if (resume->parsed()) return resume_run(resume_dir, resume_sets);
+  if (surface->parsed()) {
+    std::cout << format_surface(surf, surface_report(surf), surf_json);
+    return 0;
+  }
   if (app.got_subcommand("info")) {
     std::cout << info_text();
     return 0;

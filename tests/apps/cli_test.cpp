@@ -163,3 +163,17 @@ TEST_F(Cli, ConfigExplain) {
   EXPECT_OUTPUT_HAS(m, "| `cells` |");
   EXPECT_NE(capsflow("config explain --format html").code, 0);
 }
+
+TEST_F(Cli, SurfaceCommand) {
+  auto r = capsflow("surface --shape biconcave --level 3 --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT_HAS(r, "\"elements\": 1280");
+  EXPECT_OUTPUT_HAS(r, "\"reduced_volume\": 0.6");
+  auto t = capsflow("surface --base octahedron --level 2 --scheme paper");
+  EXPECT_EQ(t.code, 0);
+  EXPECT_OUTPUT_HAS(t, "128 elements");
+  EXPECT_NE(capsflow("surface --scheme butterfly").code, 0);
+  auto bad = capsflow("surface --mesh " + write("hole.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n"));
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_OUTPUT_HAS(bad, "hole");
+}
