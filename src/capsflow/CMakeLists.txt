@@ -20,3 +20,6 @@ add_library(capsflow_subdivision STATIC
   subdivision/subdivision_matrix.cpp subdivision/quadrature.cpp subdivision/stencils.cpp subdivision/surface_geometry.cpp
   subdivision/refine.cpp)
 target_link_libraries(capsflow_subdivision PUBLIC capsflow_mesh Eigen3::Eigen PRIVATE capsflow_options OpenMP::OpenMP_CXX)
+
+add_library(capsflow_membrane STATIC membrane/forces.cpp)
+target_link_libraries(capsflow_membrane PUBLIC capsflow_subdivision PRIVATE capsflow_options OpenMP::OpenMP_CXX)

@@ -37,6 +37,22 @@ SurfaceIntegrals integrate(const SurfaceStencils& s, const std::vector<SurfaceJe
   return r;
 }
 
+std::vector<Vec3> volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, int vertex_count) {
+  std::vector<Vec3> g(static_cast<std::size_t>(vertex_count));
+  const auto& verts = s.vertices();
+  const auto& wts = s.weights();
+  for (int p = 0; p < s.point_count(); ++p) {
+    const auto& j = jets[p];
+    const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, j.x), t2 = cross(j.x, j.a1);
+    const double w = s.weight(p) / 3.0;
+    for (int k = s.begin(p); k < s.end(p); ++k) {
+      const double* N = &wts[6 * static_cast<std::size_t>(k)];
+      g[verts[k]] += w * (N[0] * m + N[1] * t1 + N[2] * t2);
+    }
+  }
+  return g;
+}
+
 namespace {
 
 // True if an extraordinary vertex lies within two rings of regular vertex v,

@@ -31,6 +31,12 @@ struct SurfaceIntegrals {
 
 SurfaceIntegrals integrate(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets);
 
+// dV/dx_I of the one-point-rule enclosed volume (method notes 9): with
+// m = a1 x a2, dV/dx_I = sum_p w [N m + N_,1 (a2 x x) + N_,2 (x x a1)] / 3.
+// Not exactly translation invariant (the discrete volume is not); for
+// diagnostics and static pressure balances.
+std::vector<Vec3> volume_gradient(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets, int vertex_count);
+
 // Limit positions and outward normals at the control vertices of the surface
 // of the given mode. From the limit masks (method notes 3.3) where they are
 // exact: every vertex for loop and paper, extraordinary vertices for all
