@@ -37,3 +37,4 @@ capsflow_test(test_limit_evaluation LABEL unit SOURCES subdivision/limit_evaluat
 capsflow_test(test_surface_geometry LABEL unit SOURCES subdivision/surface_geometry_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_stencils LABEL unit SOURCES subdivision/stencils_test.cpp LIBS capsflow_subdivision OpenMP::OpenMP_CXX)
 capsflow_test(test_membrane_forces LABEL unit SOURCES membrane/forces_test.cpp LIBS capsflow_membrane OpenMP::OpenMP_CXX)
+capsflow_test(test_tensions LABEL unit SOURCES membrane/tensions_test.cpp LIBS capsflow_membrane)

@@ -7,6 +7,7 @@
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
 #include "commands.hpp"
+#include "material_command.hpp"
 #include "surface_command.hpp"
 
 namespace fs = std::filesystem;
@@ -75,6 +76,19 @@ int dispatch(int argc, const char* const* argv) {
   surface->add_option("--mesh", surf.mesh_file, "Closed genus-0 OFF or OBJ mesh instead of a generated shape");
   surface->add_flag("--json", surf_json, "Print JSON");
 
+  MaterialOptions mat;
+  bool mat_json = false;
+  auto* material = app.add_subcommand("material", "Material tester: tensions of a law, or the inflation pressure of a sphere");
+  material->add_option("--law", mat.law, "neo_hookean, skalak or shell")
+      ->check(CLI::IsMember({"neo_hookean", "skalak", "shell"}))->capture_default_str();
+  material->add_option("--C", mat.C, "Skalak area-dilation parameter")->check(CLI::PositiveNumber)->capture_default_str();
+  material->add_option("--test", mat.test, "uniaxial, equibiaxial or inflation")
+      ->check(CLI::IsMember({"uniaxial", "equibiaxial", "inflation"}))->capture_default_str();
+  material->add_option("--stretch", mat.stretch, "Principal stretch (uniaxial), or the stretch of both directions")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  material->add_option("--level", mat.level, "inflation: icosahedral mesh level")->check(CLI::Range(1, 6))->capture_default_str();
+  material->add_flag("--json", mat_json, "Print JSON");
+
   auto* cfg = app.add_subcommand("config", "Inspect the configuration schema and resolved configurations");
   cfg->require_subcommand(1);
   std::string format = "text";
@@ -99,6 +113,10 @@ int dispatch(int argc, const char* const* argv) {
     return run_case(run_opt);
   }
   if (resume->parsed()) return resume_run(resume_dir, resume_sets);
+  if (material->parsed()) {
+    std::cout << format_material(mat, material_test(mat), mat_json);
+    return 0;
+  }
   if (surface->parsed()) {
     std::cout << format_surface(surf, surface_report(surf), surf_json);
     return 0;

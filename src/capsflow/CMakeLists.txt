@@ -21,5 +21,5 @@ add_library(capsflow_subdivision STATIC
   subdivision/refine.cpp)
 target_link_libraries(capsflow_subdivision PUBLIC capsflow_mesh Eigen3::Eigen PRIVATE capsflow_options OpenMP::OpenMP_CXX)
 
-add_library(capsflow_membrane STATIC membrane/forces.cpp)
+add_library(capsflow_membrane STATIC membrane/forces.cpp membrane/tensions.cpp)
 target_link_libraries(capsflow_membrane PUBLIC capsflow_subdivision PRIVATE capsflow_options OpenMP::OpenMP_CXX)

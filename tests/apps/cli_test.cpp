@@ -177,3 +177,18 @@ TEST_F(Cli, SurfaceCommand) {
   EXPECT_EQ(bad.code, 3);
   EXPECT_OUTPUT_HAS(bad, "hole");
 }
+
+TEST_F(Cli, MaterialTester) {
+  auto u = capsflow("material --law skalak --C 10 --test uniaxial --stretch 1.5 --json");
+  ASSERT_EQ(u.code, 0) << u.output;
+  EXPECT_OUTPUT_HAS(u, "\"T1\": 3.0241");  // validation notes 1: 3.024101
+  EXPECT_OUTPUT_HAS(u, "\"lambda2\": 0.6746");
+  auto p = capsflow("material --test inflation --stretch 1.1 --level 3 --json");
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_OUTPUT_HAS(p, "\"pressure\": 0.79");   // Laplace 0.791866; 1280 elements give 0.7965 (a_h < a)
+  EXPECT_OUTPUT_HAS(p, "\"laplace_pressure\": 0.79186");
+  auto shell = capsflow("material --law shell");
+  EXPECT_EQ(shell.code, 5);
+  EXPECT_OUTPUT_HAS(shell, "through-thickness");
+  EXPECT_NE(capsflow("material --stretch -1").code, 0);
+}

@@ -1,0 +1,94 @@
+#include "material_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "capsflow/core/error.hpp"
+#include "capsflow/io/json_writer.hpp"
+#include "capsflow/membrane/forces.hpp"
+#include "capsflow/membrane/tensions.hpp"
+#include "capsflow/mesh/geodesic.hpp"
+#include "capsflow/subdivision/surface_geometry.hpp"
+
+namespace capsflow::app {
+
+namespace {
+
+membrane::InPlaneLaw make_law(const MaterialOptions& o) {
+  if (o.law == "neo_hookean") return membrane::NeoHookean{1.0};
+  if (o.law == "skalak") {
+    if (!(o.C > 0)) throw ConfigError(fmt::format("--C {}: the Skalak parameter must be > 0", o.C));
+    return membrane::Skalak{1.0, o.C};
+  }
+  if (o.law == "shell")
+    throw UnsupportedError(
+        "--law shell: the through-thickness part of the paper's thin shell is not in this build; its mid-surface "
+        "part is exactly --law neo_hookean (G_s = E h / 3)");
+  throw ConfigError(fmt::format("--law {}: must be neo_hookean, skalak or shell", o.law));
+}
+
+// p = -sum F_I . xbar_I / sum dV/dx_I . xbar_I for the unit sphere inflated by s.
+double inflation_pressure(const membrane::InPlaneLaw& law, int level, double s) {
+  const mesh::TriMesh m = mesh::geodesic_sphere(mesh::Base::icosahedron, level);
+  const subdivision::SurfaceStencils st(m, subdivision::Evaluation::modified_loop);
+  membrane::MembraneModel model;
+  model.law = law;
+  membrane::MembraneForces forces(st, static_cast<int>(m.vertices.size()), m.vertices, model);
+  std::vector<Vec3> x = m.vertices, F;
+  for (auto& p : x) p *= s;
+  forces.compute(x, F);
+  std::vector<subdivision::SurfaceJet> jets;
+  st.evaluate(x, jets);
+  const auto dV = subdivision::volume_gradient(st, jets, static_cast<int>(x.size()));
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    num -= dot(F[i], m.vertices[i]);
+    den += dot(dV[i], m.vertices[i]);
+  }
+  return num / den;
+}
+
+}  // namespace
+
+MaterialResult material_test(const MaterialOptions& o) {
+  if (!(o.stretch > 0)) throw ConfigError(fmt::format("--stretch {}: must be > 0", o.stretch));
+  const membrane::InPlaneLaw law = make_law(o);
+  MaterialResult r;
+  if (o.test == "uniaxial") {
+    const double l2 = membrane::free_lateral_stretch(law, o.stretch);
+    const auto t = membrane::principal_tensions(law, o.stretch, l2);
+    r.T1 = t.T1, r.T2 = t.T2, r.lambda2 = l2;
+  } else if (o.test == "equibiaxial") {
+    const auto t = membrane::principal_tensions(law, o.stretch, o.stretch);
+    r.T1 = t.T1, r.T2 = t.T2, r.lambda2 = o.stretch;
+  } else if (o.test == "inflation") {
+    if (o.level < 1 || o.level > 6) throw ConfigError(fmt::format("--level {}: must be 1 ... 6", o.level));
+    r.pressure = inflation_pressure(law, o.level, o.stretch);
+    // Laplace: p = 2 T / (lambda a), T the equibiaxial tension.
+    r.exact_pressure = 2.0 * membrane::principal_tensions(law, o.stretch, o.stretch).T1 / o.stretch;
+  } else {
+    throw ConfigError(fmt::format("--test {}: must be uniaxial, equibiaxial or inflation", o.test));
+  }
+  return r;
+}
+
+std::string format_material(const MaterialOptions& o, const MaterialResult& r, bool json) {
+  if (json) {
+    io::JsonObject j;
+    j.set("law", o.law).set("test", o.test).set("stretch", o.stretch);
+    if (o.law == "skalak") j.set("C", o.C);
+    if (r.T1) j.set("T1", *r.T1).set("T2", *r.T2).set("lambda2", *r.lambda2);
+    if (r.pressure) j.set("pressure", *r.pressure).set("laplace_pressure", *r.exact_pressure).set("level", o.level);
+    return j.dump();
+  }
+  std::string s = fmt::format("law {}{}, {} test, stretch {}\n", o.law, o.law == "skalak" ? fmt::format(" (C = {})", o.C) : "",
+                              o.test, o.stretch);
+  if (r.T1) s += fmt::format("T1 = {:.9g} G_s, T2 = {:.3g} G_s, lambda2 = {:.9g}\n", *r.T1, *r.T2, *r.lambda2);
+  if (r.pressure)
+    s += fmt::format("pressure = {:.9g} G_s/a from the nodal forces (icosahedral level {}); Laplace's law gives {:.9g}\n",
+                     *r.pressure, o.level, *r.exact_pressure);
+  return s;
+}
+
+}  // namespace capsflow::app

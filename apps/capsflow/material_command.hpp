@@ -1,0 +1,28 @@
+#pragma once
+// `capsflow material`: the material tester. Evaluates an in-plane law on a
+// flat patch (uniaxial with free lateral edges, or equibiaxial) or inflates
+// a sphere through the whole stencil + force pipeline and reports the
+// pressure that balances the nodal forces (method notes T-MECH-5).
+// Tensions in units of G_s, pressure in units of G_s / a.
+#include <optional>
+#include <string>
+
+namespace capsflow::app {
+
+struct MaterialOptions {
+  std::string law = "neo_hookean";  // neo_hookean, skalak, shell
+  double C = 1.0;                   // Skalak area-dilation parameter
+  std::string test = "uniaxial";    // uniaxial, equibiaxial, inflation
+  double stretch = 1.1;
+  int level = 4;                    // inflation: icosahedral level
+};
+
+struct MaterialResult {
+  std::optional<double> T1, T2, lambda2, pressure;
+  std::optional<double> exact_pressure;  // Laplace's law for the continuous sphere (a = 1)
+};
+
+MaterialResult material_test(const MaterialOptions& options);
+std::string format_material(const MaterialOptions& options, const MaterialResult& result, bool json);
+
+}  // namespace capsflow::app
