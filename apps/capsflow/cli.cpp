@@ -86,6 +86,7 @@ int dispatch(int argc, const char* const* argv) {
       ->check(CLI::IsMember({"uniaxial", "equibiaxial", "inflation"}))->capture_default_str();
   material->add_option("--stretch", mat.stretch, "Principal stretch (uniaxial), or the stretch of both directions")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  material->add_option("--thickness", mat.thickness, "shell: thickness h in a")->check(CLI::PositiveNumber)->capture_default_str();
   material->add_option("--level", mat.level, "inflation: icosahedral mesh level")->check(CLI::Range(1, 6))->capture_default_str();
   material->add_flag("--json", mat_json, "Print JSON");
 

@@ -15,25 +15,29 @@ namespace capsflow::app {
 
 namespace {
 
-membrane::InPlaneLaw make_law(const MaterialOptions& o) {
-  if (o.law == "neo_hookean") return membrane::NeoHookean{1.0};
+// The model to test; the shell replaces the in-plane law.
+membrane::MembraneModel make_model(const MaterialOptions& o) {
+  membrane::MembraneModel m;
+  if (o.law == "neo_hookean" || o.law == "shell") {
+    m.law = membrane::NeoHookean{1.0};
+    if (o.law == "shell") {
+      if (!(o.thickness > 0)) throw ConfigError(fmt::format("--thickness {}: must be > 0", o.thickness));
+      m.shell = membrane::ThinShell{1.0, o.thickness};
+    }
+    return m;
+  }
   if (o.law == "skalak") {
     if (!(o.C > 0)) throw ConfigError(fmt::format("--C {}: the Skalak parameter must be > 0", o.C));
-    return membrane::Skalak{1.0, o.C};
+    m.law = membrane::Skalak{1.0, o.C};
+    return m;
   }
-  if (o.law == "shell")
-    throw UnsupportedError(
-        "--law shell: the through-thickness part of the paper's thin shell is not in this build; its mid-surface "
-        "part is exactly --law neo_hookean (G_s = E h / 3)");
   throw ConfigError(fmt::format("--law {}: must be neo_hookean, skalak or shell", o.law));
 }
 
 // p = -sum F_I . xbar_I / sum dV/dx_I . xbar_I for the unit sphere inflated by s.
-double inflation_pressure(const membrane::InPlaneLaw& law, int level, double s) {
+double inflation_pressure(const membrane::MembraneModel& model, int level, double s) {
   const mesh::TriMesh m = mesh::geodesic_sphere(mesh::Base::icosahedron, level);
   const subdivision::SurfaceStencils st(m, subdivision::Evaluation::modified_loop);
-  membrane::MembraneModel model;
-  model.law = law;
   membrane::MembraneForces forces(st, static_cast<int>(m.vertices.size()), m.vertices, model);
   std::vector<Vec3> x = m.vertices, F;
   for (auto& p : x) p *= s;
@@ -53,7 +57,8 @@ double inflation_pressure(const membrane::InPlaneLaw& law, int level, double s) 
 
 MaterialResult material_test(const MaterialOptions& o) {
   if (!(o.stretch > 0)) throw ConfigError(fmt::format("--stretch {}: must be > 0", o.stretch));
-  const membrane::InPlaneLaw law = make_law(o);
+  const membrane::MembraneModel model = make_model(o);
+  const membrane::InPlaneLaw& law = model.law;  // flat patches: the shell's is its neo-Hookean mid-surface
   MaterialResult r;
   if (o.test == "uniaxial") {
     const double l2 = membrane::free_lateral_stretch(law, o.stretch);
@@ -64,8 +69,8 @@ MaterialResult material_test(const MaterialOptions& o) {
     r.T1 = t.T1, r.T2 = t.T2, r.lambda2 = o.stretch;
   } else if (o.test == "inflation") {
     if (o.level < 1 || o.level > 6) throw ConfigError(fmt::format("--level {}: must be 1 ... 6", o.level));
-    r.pressure = inflation_pressure(law, o.level, o.stretch);
-    // Laplace: p = 2 T / (lambda a), T the equibiaxial tension.
+    r.pressure = inflation_pressure(model, o.level, o.stretch);
+    // Laplace: p = 2 T / (lambda a), T the equibiaxial tension (of the mid-surface, for the shell).
     r.exact_pressure = 2.0 * membrane::principal_tensions(law, o.stretch, o.stretch).T1 / o.stretch;
   } else {
     throw ConfigError(fmt::format("--test {}: must be uniaxial, equibiaxial or inflation", o.test));
@@ -78,6 +83,7 @@ std::string format_material(const MaterialOptions& o, const MaterialResult& r, b
     io::JsonObject j;
     j.set("law", o.law).set("test", o.test).set("stretch", o.stretch);
     if (o.law == "skalak") j.set("C", o.C);
+    if (o.law == "shell") j.set("thickness", o.thickness);
     if (r.T1) j.set("T1", *r.T1).set("T2", *r.T2).set("lambda2", *r.lambda2);
     if (r.pressure) j.set("pressure", *r.pressure).set("laplace_pressure", *r.exact_pressure).set("level", o.level);
     return j.dump();

@@ -15,6 +15,7 @@ struct MaterialOptions {
   std::string test = "uniaxial";    // uniaxial, equibiaxial, inflation
   double stretch = 1.1;
   int level = 4;                    // inflation: icosahedral level
+  double thickness = 0.05;          // shell: thickness h [a]
 };
 
 struct MaterialResult {

@@ -187,8 +187,9 @@ TEST_F(Cli, MaterialTester) {
   ASSERT_EQ(p.code, 0) << p.output;
   EXPECT_OUTPUT_HAS(p, "\"pressure\": 0.79");   // Laplace 0.791866; 1280 elements give 0.7965 (a_h < a)
   EXPECT_OUTPUT_HAS(p, "\"laplace_pressure\": 0.79186");
-  auto shell = capsflow("material --law shell");
-  EXPECT_EQ(shell.code, 5);
-  EXPECT_OUTPUT_HAS(shell, "through-thickness");
+  // Flat patches: the shell's mid-surface is the neo-Hookean membrane.
+  auto shell = capsflow("material --law shell --thickness 0.05 --test equibiaxial --stretch 1.1 --json");
+  EXPECT_EQ(shell.code, 0) << shell.output;
+  EXPECT_OUTPUT_HAS(shell, "\"T1\": 0.43552");  // validation notes 1: NH 0.435526
   EXPECT_NE(capsflow("material --stretch -1").code, 0);
 }

@@ -244,3 +244,46 @@ TEST(MembraneParameters, ThePapersGroups) {
   EXPECT_NEAR(1 / shear_modulus(p), 0.3, 1e-15);
   EXPECT_NEAR(bending_modulus(p) / shear_modulus(p), 0.03, 1e-15);
 }
+
+TEST(ThinShell, GradientExactAndReferenceForceFree) {
+  const mesh::TriMesh m = mesh::geodesic_sphere(mesh::Base::icosahedron, 2);
+  const SurfaceStencils s(m, Evaluation::modified_loop);
+  MembraneModel mm;
+  mm.shell = ThinShell{1.0, 0.1};
+  MembraneForces mf(s, static_cast<int>(m.vertices.size()), m.vertices, mm);
+  std::vector<Vec3> F;
+  EXPECT_NEAR(mf.compute(m.vertices, F), 0, 1e-14);
+  for (const auto& f : F) EXPECT_LT(norm(f), 1e-12);
+  const auto x = perturbed(m.vertices, 0.05, 21);
+  EXPECT_LT(gradient_error(mf, x, 1e-6, 23), 1e-6);
+  EXPECT_LT(gradient_error(mf, x, 1e-5, 23), 1e-6);
+}
+
+TEST(ThinShell, ReducesToTheNeoHookeanMembraneAsItThins) {
+  // Mid-surface part = 2-D neo-Hookean with G_s = E h / 3 (method notes 7.2);
+  // the through-thickness part is bending of order E h^3, so the relative
+  // difference falls like h^2.
+  const mesh::TriMesh m = mesh::geodesic_sphere(mesh::Base::icosahedron, 3);
+  const SurfaceStencils s(m, Evaluation::modified_loop);
+  const auto x = perturbed(m.vertices, 0.03, 31);
+  MembraneForces nh(s, static_cast<int>(m.vertices.size()), m.vertices, model(NeoHookean{1.0}, 0));
+  std::vector<Vec3> Fn, Fs;
+  const double En = nh.compute(x, Fn);
+  double prev = 0;
+  for (double h : {0.1, 0.01, 0.001}) {
+    MembraneModel mm;
+    mm.shell = ThinShell{1.0, h};
+    MembraneForces shell(s, static_cast<int>(m.vertices.size()), m.vertices, mm);
+    const double Es = shell.compute(x, Fs);
+    double diff = 0, ref = 0;
+    for (std::size_t i = 0; i < Fn.size(); ++i) diff += dot(Fs[i] - Fn[i], Fs[i] - Fn[i]), ref += dot(Fn[i], Fn[i]);
+    const double rel = std::sqrt(diff / ref);
+    std::printf("thin shell h = %g: energy %.9g vs membrane %.9g, force difference %.3e\n", h, Es, En, rel);
+    EXPECT_GT(Es, En) << "bending adds energy";
+    if (prev > 0) {
+      EXPECT_NEAR(prev / rel, 100, 10) << "difference ~ h^2";
+    }
+    prev = rel;
+  }
+  EXPECT_LT(prev, 1e-4);
+}

@@ -17,50 +17,90 @@ struct PointGradient {
   double in_plane, bending;  // energy contributions
 };
 
-PointGradient point_gradient(const SurfaceJet& j, double w, double Jbar, const double* gbi, double kappa_ref,
-                             const MembraneModel& model) {
-  PointGradient out{};
+// Current geometry at a quadrature point.
+struct Local {
+  Vec3 n, A1, A2;       // unit normal, contravariant basis a^1, a^2
+  double J, h11, h12, h22, g11, g12, g22;  // |a1 x a2|, g^{ab}, g_ab
+};
+
+Local local_geometry(const SurfaceJet& j) {
+  Local L;
   const Vec3 m = cross(j.a1, j.a2);
-  const double J = norm(m);
-  const Vec3 n = m / J;
-  const double g11 = dot(j.a1, j.a1), g12 = dot(j.a1, j.a2), g22 = dot(j.a2, j.a2);
-  const double det = J * J;  // g11 g22 - g12^2
-  const double h11 = g22 / det, h12 = -g12 / det, h22 = g11 / det;  // g^{ab}
-  const Vec3 A1 = h11 * j.a1 + h12 * j.a2, A2 = h12 * j.a1 + h22 * j.a2;  // contravariant a^1, a^2
+  L.J = norm(m);
+  L.n = m / L.J;
+  L.g11 = dot(j.a1, j.a1), L.g12 = dot(j.a1, j.a2), L.g22 = dot(j.a2, j.a2);
+  const double det = L.J * L.J;  // g11 g22 - g12^2
+  L.h11 = L.g22 / det, L.h12 = -L.g12 / det, L.h22 = L.g11 / det;
+  L.A1 = L.h11 * j.a1 + L.h12 * j.a2;
+  L.A2 = L.h12 * j.a1 + L.h22 * j.a2;
+  return L;
+}
 
-  // In-plane: S^{ab} = 2 [W1 gbar^{ab} + W2 (I2 + 1) g^{ab}]; dE/dx_I = w Jbar S^{ab} N_,a a_b.
-  const double I1 = gbi[0] * g11 + 2 * gbi[1] * g12 + gbi[2] * g22 - 2.0;
-  const double ratio = J / Jbar, I2 = ratio * ratio - 1.0;
-  const LawValues L = evaluate(model.law, I1, I2);
-  const double S11 = 2 * (L.W1 * gbi[0] + L.W2 * (I2 + 1) * h11);
-  const double S12 = 2 * (L.W1 * gbi[1] + L.W2 * (I2 + 1) * h12);
-  const double S22 = 2 * (L.W1 * gbi[2] + L.W2 * (I2 + 1) * h22);
-  out.v1 = (w * Jbar) * (S11 * j.a1 + S12 * j.a2);
-  out.v2 = (w * Jbar) * (S12 * j.a1 + S22 * j.a2);
-  out.in_plane = w * Jbar * L.W;
+// In-plane law: S^{ab} = 2 [W1 gbar^{ab} + W2 (I2 + 1) g^{ab}]; dE/dx_I = w Jbar S^{ab} N_,a a_b.
+void add_in_plane(PointGradient& out, const SurfaceJet& j, const Local& L, double w, double Jbar, const double* gbi,
+                  const InPlaneLaw& law) {
+  const double I1 = gbi[0] * L.g11 + 2 * gbi[1] * L.g12 + gbi[2] * L.g22 - 2.0;
+  const double ratio = L.J / Jbar, I2 = ratio * ratio - 1.0;
+  const LawValues v = evaluate(law, I1, I2);
+  const double S11 = 2 * (v.W1 * gbi[0] + v.W2 * (I2 + 1) * L.h11);
+  const double S12 = 2 * (v.W1 * gbi[1] + v.W2 * (I2 + 1) * L.h12);
+  const double S22 = 2 * (v.W1 * gbi[2] + v.W2 * (I2 + 1) * L.h22);
+  out.v1 += (w * Jbar) * (S11 * j.a1 + S12 * j.a2);
+  out.v2 += (w * Jbar) * (S12 * j.a1 + S22 * j.a2);
+  out.in_plane = w * Jbar * v.W;
+}
 
-  if (model.bending.kappa_B == 0.0) return out;
-  const double b11 = dot(j.a11, n), b12 = dot(j.a12, n), b22 = dot(j.a22, n);
-  const double kappa_m = 0.5 * (h11 * b11 + 2 * h12 * b12 + h22 * b22);
+// Thin shell: energy of the metric and of b_ab; chain rule with
+// dg_ab/dx_I = N_,a a_b + N_,b a_a and db_ab/dx_I = [N_,ab - N_,c (s_ab . a^c)] n.
+void add_shell(PointGradient& out, const SurfaceJet& j, const Local& L, double w, double Jbar,
+               const ShellReference& ref, const ThinShell& shell) {
+  const std::array<double, 6> q{L.g11, L.g12, L.g22, dot(j.a11, L.n), dot(j.a12, L.n), dot(j.a22, L.n)};
+  const ShellValues v = shell_values(q, ref, shell);
+  const double f = w * Jbar;
+  out.in_plane = f * v.W;
+  const double t1 = v.dW[3] * dot(j.a11, L.A1) + v.dW[4] * dot(j.a12, L.A1) + v.dW[5] * dot(j.a22, L.A1);
+  const double t2 = v.dW[3] * dot(j.a11, L.A2) + v.dW[4] * dot(j.a12, L.A2) + v.dW[5] * dot(j.a22, L.A2);
+  out.v1 += f * (2 * v.dW[0] * j.a1 + v.dW[1] * j.a2) - (f * t1) * L.n;
+  out.v2 += f * (v.dW[1] * j.a1 + 2 * v.dW[2] * j.a2) - (f * t2) * L.n;
+  out.v11 += (f * v.dW[3]) * L.n;
+  out.v12 += (f * v.dW[4]) * L.n;
+  out.v22 += (f * v.dW[5]) * L.n;
+}
+
+// Helfrich: E = w J H_b(kappa_m), method notes 9.
+void add_bending(PointGradient& out, const SurfaceJet& j, const Local& L, double w, double kappa_ref,
+                 const MembraneModel& model) {
+  const double b11 = dot(j.a11, L.n), b12 = dot(j.a12, L.n), b22 = dot(j.a22, L.n);
+  const double kappa_m = 0.5 * (L.h11 * b11 + 2 * L.h12 * b12 + L.h22 * b22);
   const double Hb = model.bending.energy(kappa_m, kappa_ref), dHb = model.bending.derivative(kappa_m, kappa_ref);
-  out.bending = w * J * Hb;
-  // c^g = c . a^g with c = (1/2) g^{ab} s_ab (its normal part drops out).
-  const Vec3 c = 0.5 * (h11 * j.a11 + 2 * h12 * j.a12 + h22 * j.a22);
-  const double c1 = dot(c, A1), c2 = dot(c, A2);
-  const double k = w * J * dHb;
-  out.v1 += (-k * c1) * n;
-  out.v2 += (-k * c2) * n;
-  out.v11 = (0.5 * k * h11) * n;
-  out.v12 = (k * h12) * n;
-  out.v22 = (0.5 * k * h22) * n;
-  if (model.bending_force == BendingForce::paper) return out;
-  // Exact gradient adds the change of area, H_b dJ = H_b J N_,a a^a, and of the
-  // metric, -J H_b' N_,g b^{gd} a_d, with b^{gd} = g^{ga} b_ab g^{bd}.
+  out.bending = w * L.J * Hb;
+  // d kappa_m: (1/2) g^{ab} N_,ab n - N_,g c^g n with c^g = c . a^g, c = (1/2) g^{ab} s_ab
+  // (its normal part drops out); this is all the paper keeps (its q^{ab} delta b_ab).
+  const Vec3 c = 0.5 * (L.h11 * j.a11 + 2 * L.h12 * j.a12 + L.h22 * j.a22);
+  const double k = w * L.J * dHb;
+  out.v1 += (-k * dot(c, L.A1)) * L.n;
+  out.v2 += (-k * dot(c, L.A2)) * L.n;
+  out.v11 += (0.5 * k * L.h11) * L.n;
+  out.v12 += (k * L.h12) * L.n;
+  out.v22 += (0.5 * k * L.h22) * L.n;
+  if (model.bending_force == BendingForce::paper) return;
+  // The exact gradient adds the change of area, H_b dJ = H_b J N_,a a^a, and of
+  // the metric, -J H_b' N_,g b^{gd} a_d with b^{gd} = g^{ga} b_ab g^{bd}.
+  const double h11 = L.h11, h12 = L.h12, h22 = L.h22;
   const double B11 = h11 * (h11 * b11 + h12 * b12) + h12 * (h11 * b12 + h12 * b22);
   const double B12 = h11 * (h12 * b11 + h22 * b12) + h12 * (h12 * b12 + h22 * b22);
   const double B22 = h12 * (h12 * b11 + h22 * b12) + h22 * (h12 * b12 + h22 * b22);
-  out.v1 += (w * J * Hb) * A1 - k * (B11 * j.a1 + B12 * j.a2);
-  out.v2 += (w * J * Hb) * A2 - k * (B12 * j.a1 + B22 * j.a2);
+  out.v1 += (w * L.J * Hb) * L.A1 - k * (B11 * j.a1 + B12 * j.a2);
+  out.v2 += (w * L.J * Hb) * L.A2 - k * (B12 * j.a1 + B22 * j.a2);
+}
+
+PointGradient point_gradient(const SurfaceJet& j, double w, double Jbar, const double* gbi, double kappa_ref,
+                             const ShellReference* shell_ref, const MembraneModel& model) {
+  PointGradient out{};
+  const Local L = local_geometry(j);
+  if (model.shell) add_shell(out, j, L, w, Jbar, *shell_ref, *model.shell);
+  else add_in_plane(out, j, L, w, Jbar, gbi, model.law);
+  if (model.bending.kappa_B != 0.0) add_bending(out, j, L, w, kappa_ref, model);
   return out;
 }
 
@@ -85,7 +125,13 @@ MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int
     gbar_inv_[3 * p + 1] = -g12 / det;
     gbar_inv_[3 * p + 2] = g11 / det;
     kappa_ref_[p] = model_.spontaneous_curvature ? *model_.spontaneous_curvature : subdivision::point_geometry(j).kappa_m;
+    if (model_.shell) {
+      const Vec3 n = normalized(cross(j.a1, j.a2));
+      shell_ref_.push_back({g11, g12, g22, dot(j.a11, n), dot(j.a12, n), dot(j.a22, n)});
+    }
   }
+  if (model_.shell && !(model_.shell->thickness > 0))
+    throw std::invalid_argument("MembraneForces: the thin shell needs a thickness > 0");
   point_in_plane_.resize(static_cast<std::size_t>(np));
   point_bending_.resize(static_cast<std::size_t>(np));
   const auto& verts = s_.vertices();
@@ -105,8 +151,8 @@ double MembraneForces::run(const std::vector<Vec3>& x, bool with_forces) {
   const double* weights = s_.weights().data();
 #pragma omp parallel for schedule(static)
   for (int p = 0; p < np; ++p) {
-    const PointGradient g =
-        point_gradient(jets_[p], s_.weight(p), Jbar_[p], &gbar_inv_[3 * static_cast<std::size_t>(p)], kappa_ref_[p], model_);
+    const PointGradient g = point_gradient(jets_[p], s_.weight(p), Jbar_[p], &gbar_inv_[3 * static_cast<std::size_t>(p)],
+                                           kappa_ref_[p], model_.shell ? &shell_ref_[p] : nullptr, model_);
     point_in_plane_[p] = g.in_plane;
     point_bending_[p] = g.bending;
     if (!with_forces) continue;

@@ -39,6 +39,7 @@ class MembraneForces {
   int vertex_count_;
   // Reference state per quadrature point: Jbar, inverse metric (11, 12, 22), kappa_m^R.
   std::vector<double> Jbar_, gbar_inv_, kappa_ref_;
+  std::vector<ShellReference> shell_ref_;  // only for the thin shell
   std::vector<subdivision::SurfaceJet> jets_;
   std::vector<double> point_in_plane_, point_bending_;
   std::vector<Vec3> entry_gradient_;

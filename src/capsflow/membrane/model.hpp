@@ -10,6 +10,7 @@
 
 #include "capsflow/membrane/helfrich.hpp"
 #include "capsflow/membrane/law.hpp"
+#include "capsflow/membrane/thin_shell.hpp"
 
 namespace capsflow::membrane {
 
@@ -26,6 +27,9 @@ struct MembraneModel {
   // of radius R). None: taken from the discrete reference surface at each
   // quadrature point, so the reference state is exactly force-free.
   std::optional<double> spontaneous_curvature;
+  // The paper's 3-D thin shell instead of `law` (which is then ignored): the
+  // neo-Hookean membrane plus the through-thickness bending of thickness h.
+  std::optional<ThinShell> shell;
 };
 
 struct PaperGroups {
