@@ -120,6 +120,9 @@ std::string describe(const config::Config& cfg, const CasePlan& plan) {
                      config::to_string(c.scheme), config::to_string(c.law), c.G, c.Ca(), c.bending, c.bending_over_Gs(),
                      c.viscosity_ratio);
     if (c.area_dilation) s += fmt::format("      Skalak C = {:.6g}\n", *c.area_dilation);
+    if (c.thickness) s += fmt::format("      shell thickness h = {:.6g} a\n", *c.thickness);
+    if (c.bending_force == config::BendingForceChoice::paper)
+      s += "      bending force: the paper's (not the energy gradient; for comparison only)\n";
     if (p.wall_gap) s += fmt::format("      gap to the nearer wall {:.4g} a = {:.3g} h\n", *p.wall_gap, *p.wall_gap / plan.spacing[1]);
   }
   if (plan.volume_fraction) s += fmt::format("volume fraction {:.4g} %\n", 100.0 * *plan.volume_fraction);

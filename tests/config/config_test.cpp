@@ -78,7 +78,8 @@ TEST(Build, DtLongerThanTheRunIsRejected) {
 
 TEST(Build, ReadsEveryKeyOfTheSchema) {
   // A capsule with every conditional key switched on, so all keys are present.
-  const auto r = load_string("[[capsule]]\nshape = \"ellipsoid\"\naxes = [1, 1, 1]\nlaw = \"skalak\"\n", "case.toml");
+  const auto r = load_string("[[capsule]]\nshape = \"ellipsoid\"\naxes = [1, 1, 1]\nlaw = \"skalak\"\n"
+                             "[[capsule]]\nlaw = \"shell\"\nthickness = 0.05\n", "case.toml");
   const auto read = keys_read_by_build(r);
   for (const auto& sec : schema())
     for (const auto& key : sec.keys)

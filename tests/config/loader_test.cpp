@@ -89,7 +89,8 @@ TEST(LoaderErrors, OutOfRangeShowsValueAndAllowedRange) {
 
 TEST(LoaderErrors, BadChoiceListsTheChoices) {
   expect_contains(error_of("[[capsule]]\nlaw = \"hooke\"\n"),
-                  {"capsule[0].law = \"hooke\"", "must be one of \"neo_hookean\" or \"skalak\""});
+                  {"capsule[0].law = \"hooke\"", "must be one of \"neo_hookean\", \"skalak\" or \"shell\""});
+  expect_contains(error_of("[[capsule]]\nlaw = \"shell\"\n"), {"capsule[0].thickness", "required when law = \"shell\""});
 }
 
 TEST(LoaderErrors, CapsuleMustBeAnArrayOfTables) {

@@ -72,6 +72,8 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.scheme = parse_enum(rd.get<std::string>("capsule", "scheme", i), scheme_names);
   c.law = parse_enum(rd.get<std::string>("capsule", "law", i), law_names);
   c.area_dilation = rd.optional<double>("capsule", "area_dilation", i);
+  c.thickness = rd.optional<double>("capsule", "thickness", i);
+  c.bending_force = parse_enum(rd.get<std::string>("capsule", "bending_force", i), bending_force_names);
   const auto G = rd.optional<double>("capsule", "G", i);
   const auto Ca = rd.optional<double>("capsule", "Ca", i);
   c.G = G ? *G : *Ca / 3.0;  // validation guarantees exactly one of them
@@ -154,12 +156,14 @@ const char* to_string(Shape v) { return enum_name(v, shape_names); }
 const char* to_string(MeshBase v) { return enum_name(v, base_names); }
 const char* to_string(Scheme v) { return enum_name(v, scheme_names); }
 const char* to_string(Law v) { return enum_name(v, law_names); }
+const char* to_string(BendingForceChoice v) { return enum_name(v, bending_force_names); }
 
 std::map<std::string, std::vector<std::string>> enum_choices() {
   return {{"capsule.shape", enum_names(shape_names)},
           {"capsule.base", enum_names(base_names)},
           {"capsule.scheme", enum_names(scheme_names)},
-          {"capsule.law", enum_names(law_names)}};
+          {"capsule.law", enum_names(law_names)},
+          {"capsule.bending_force", enum_names(bending_force_names)}};
 }
 
 }  // namespace capsflow::config

@@ -18,7 +18,8 @@ namespace capsflow::config {
 enum class Shape { sphere, ellipsoid, biconcave };
 enum class MeshBase { icosahedron, octahedron };
 enum class Scheme { modified_loop, loop, paper };
-enum class Law { neo_hookean, skalak };
+enum class Law { neo_hookean, skalak, shell };
+enum class BendingForceChoice { exact, paper };
 
 template <class E>
 struct EnumName {
@@ -33,8 +34,10 @@ inline constexpr std::array<EnumName<MeshBase>, 2> base_names{
     {{"icosahedron", MeshBase::icosahedron}, {"octahedron", MeshBase::octahedron}}};
 inline constexpr std::array<EnumName<Scheme>, 3> scheme_names{
     {{"modified_loop", Scheme::modified_loop}, {"loop", Scheme::loop}, {"paper", Scheme::paper}}};
-inline constexpr std::array<EnumName<Law>, 2> law_names{
-    {{"neo_hookean", Law::neo_hookean}, {"skalak", Law::skalak}}};
+inline constexpr std::array<EnumName<Law>, 3> law_names{
+    {{"neo_hookean", Law::neo_hookean}, {"skalak", Law::skalak}, {"shell", Law::shell}}};
+inline constexpr std::array<EnumName<BendingForceChoice>, 2> bending_force_names{
+    {{"exact", BendingForceChoice::exact}, {"paper", BendingForceChoice::paper}}};
 
 struct DomainConfig {
   Real3 size;  // Lx, Ly, Lz [a]
@@ -65,6 +68,8 @@ struct CapsuleConfig {
   Scheme scheme;
   Law law;
   std::optional<double> area_dilation;  // Skalak C
+  std::optional<double> thickness;      // thin shell h [a]
+  BendingForceChoice bending_force;
   double G;                // the paper's mu * shear rate * a / (E h)
   double bending;          // the paper's kappa_B / (a^2 E h)
   double viscosity_ratio;  // lambda = mu_in / mu_out
@@ -97,6 +102,7 @@ const char* to_string(Shape);
 const char* to_string(MeshBase);
 const char* to_string(Scheme);
 const char* to_string(Law);
+const char* to_string(BendingForceChoice);
 
 // "section.key" -> the spellings of the enum it maps to.
 std::map<std::string, std::vector<std::string>> enum_choices();

@@ -73,6 +73,7 @@ std::vector<SectionSpec> make_schema() {
 
   const Condition is_ellipsoid{"shape", "ellipsoid"};
   const Condition is_skalak{"law", "skalak"};
+  const Condition is_shell{"law", "shell"};
   s.push_back(
       {"capsule", true,
        "One capsule per [[capsule]] table; zero or more. Lengths in units of the capsule radius a.",
@@ -91,7 +92,11 @@ std::vector<SectionSpec> make_schema() {
          "loop: original Loop (1987); modified_loop: Loop's bounded-curvature scheme (MSR-TR-2001-24); "
          "paper: the hybrid evaluation the paper describes (docs/method notes, section 5.4)."},
         {"law", Kind::choice, "", "In-plane constitutive law.", Value{std::string("neo_hookean")}, {},
-         {"neo_hookean", "skalak"}, std::nullopt, false, "", ""},
+         {"neo_hookean", "skalak", "shell"}, std::nullopt, false, "",
+         "shell: the paper's 3-D neo-Hookean thin shell integrated through the thickness (its mid-surface part is "
+         "neo_hookean; the rest adds bending of order E h^3)."},
+        {"thickness", Kind::real, "a", "Shell thickness h.", std::nullopt, positive(), {}, is_shell, true, "",
+         "The paper does not give h; h / a = 0.03 adds a bending modulus below 1e-4 in units of E h a^2."},
         {"area_dilation", Kind::real, "1", "Skalak area-dilation parameter C.", Value{1.0}, positive(), {},
          is_skalak, false, "", ""},
         {"G", Kind::real, "1",
@@ -101,6 +106,10 @@ std::vector<SectionSpec> make_schema() {
          std::nullopt, positive(), {}, std::nullopt, false, "G", "Give G or Ca, not both."},
         {"bending", Kind::real, "1", "The paper's bending modulus kappa_B / (a^2 E h) (= kappa_B / (3 a^2 G_s)).",
          Value{0.01}, non_negative(), {}, std::nullopt, false, "", ""},
+        {"bending_force", Kind::choice, "", "Discrete bending force.", Value{std::string("exact")}, {},
+         {"exact", "paper"}, std::nullopt, false, "",
+         "exact: the gradient of the discrete energy; paper: the paper's eqs. 2.16-2.19, which drop the area and "
+         "metric variations (about 30 % off the gradient; for comparison only)."},
         {"viscosity_ratio", Kind::real, "1", "Inner over outer viscosity, lambda.", Value{1.0}, positive(), {},
          std::nullopt, false, "", ""},
         {"center", Kind::real3, "a", "Initial centroid.", Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt,
