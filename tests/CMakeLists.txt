@@ -38,3 +38,4 @@ capsflow_test(test_surface_geometry LABEL unit SOURCES subdivision/surface_geome
 capsflow_test(test_stencils LABEL unit SOURCES subdivision/stencils_test.cpp LIBS capsflow_subdivision OpenMP::OpenMP_CXX)
 capsflow_test(test_membrane_forces LABEL unit SOURCES membrane/forces_test.cpp LIBS capsflow_membrane OpenMP::OpenMP_CXX)
 capsflow_test(test_tensions LABEL unit SOURCES membrane/tensions_test.cpp LIBS capsflow_membrane)
+capsflow_test(test_ib_transfer LABEL unit SOURCES ib/transfer_test.cpp LIBS capsflow_ib OpenMP::OpenMP_CXX)

@@ -1,0 +1,109 @@
+#include "capsflow/ib/transfer.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "capsflow/core/error.hpp"
+
+namespace capsflow::ib {
+
+namespace {
+
+constexpr int max_width = 4;
+
+// Nodes touched by one marker along one axis, with their weights.
+struct Stencil1D {
+  int first = 0, count = 0;
+  double w[max_width + 1];
+};
+
+// Support of phi((x - node)/h): nodes with |x - node| < half_width h.
+Stencil1D stencil_1d(const Axis& a, Kernel kernel, double x, int p, int axis, const std::string& what) {
+  const double hw = support_half_width(kernel);
+  const double s = (x - a.origin) / a.h;  // position in node units
+  Stencil1D st;
+  st.first = static_cast<int>(std::floor(s - hw)) + 1;
+  const int last = static_cast<int>(std::ceil(s + hw)) - 1;
+  st.count = last - st.first + 1;
+  for (int m = 0; m < st.count; ++m) st.w[m] = kernel_value(kernel, s - (st.first + m));
+  if (!a.periodic && (st.first < 0 || last > a.n - 1))
+    throw NumericalError(fmt::format(
+        "{} {} at {} = {:.6g} is within the kernel half-width ({} grid spacings) of a wall: the immersed boundary "
+        "would reach through it (refine the grid, or keep capsules further from the walls)",
+        what, p, "xyz"[axis], x, hw));
+  return st;
+}
+
+int wrap(int i, const Axis& a) {
+  if (!a.periodic) return i;
+  i %= a.n;
+  return i < 0 ? i + a.n : i;
+}
+
+struct Stencil3D {
+  Stencil1D x, y, z;
+};
+
+Stencil3D stencil_3d(const Lattice& L, Kernel kernel, const Vec3& X, int p, const std::string& what) {
+  return {stencil_1d(L.x, kernel, X.x, p, 0, what), stencil_1d(L.y, kernel, X.y, p, 1, what),
+          stencil_1d(L.z, kernel, X.z, p, 2, what)};
+}
+
+}  // namespace
+
+void spread(const Lattice& L, Kernel kernel, const std::vector<Vec3>& points, const std::vector<double>& values,
+            double* field, const std::string& what) {
+  const double inv_volume = 1.0 / L.cell_volume();
+  const int np = static_cast<int>(points.size());
+  // Validate (and throw) outside the parallel region.
+  std::vector<Stencil3D> st(static_cast<std::size_t>(np));
+  for (int p = 0; p < np; ++p) st[p] = stencil_3d(L, kernel, points[p], p, what);
+#pragma omp parallel
+  {
+    // This thread's y-levels: a contiguous block, so each grid value is owned by one thread.
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    const int j0 = static_cast<int>(static_cast<long>(L.y.n) * t / nt), j1 = static_cast<int>(static_cast<long>(L.y.n) * (t + 1) / nt);
+    for (int p = 0; p < np; ++p) {
+      const Stencil3D& s = st[p];
+      const double f = values[p] * inv_volume;
+      for (int b = 0; b < s.y.count; ++b) {
+        const int j = wrap(s.y.first + b, L.y);
+        if (j < j0 || j >= j1) continue;
+        for (int a = 0; a < s.x.count; ++a) {
+          const int i = wrap(s.x.first + a, L.x);
+          const double fy = f * s.y.w[b] * s.x.w[a];
+          double* row = field + L.index(j, i, 0);
+          for (int c = 0; c < s.z.count; ++c) row[wrap(s.z.first + c, L.z)] += fy * s.z.w[c];
+        }
+      }
+    }
+  }
+}
+
+void interpolate(const Lattice& L, Kernel kernel, const double* field, const std::vector<Vec3>& points,
+                 std::vector<double>& out, const std::string& what) {
+  const int np = static_cast<int>(points.size());
+  out.resize(static_cast<std::size_t>(np));
+  for (int p = 0; p < np; ++p) stencil_3d(L, kernel, points[p], p, what);  // validate first (throws)
+#pragma omp parallel for schedule(static)
+  for (int p = 0; p < np; ++p) {
+    const Stencil3D s = stencil_3d(L, kernel, points[p], p, what);
+    double sum = 0;
+    for (int b = 0; b < s.y.count; ++b) {
+      const int j = wrap(s.y.first + b, L.y);
+      for (int a = 0; a < s.x.count; ++a) {
+        const int i = wrap(s.x.first + a, L.x);
+        const double* row = field + L.index(j, i, 0);
+        double zsum = 0;
+        for (int c = 0; c < s.z.count; ++c) zsum += row[wrap(s.z.first + c, L.z)] * s.z.w[c];
+        sum += s.y.w[b] * s.x.w[a] * zsum;
+      }
+    }
+    out[p] = sum;
+  }
+}
+
+}  // namespace capsflow::ib
