@@ -24,3 +24,4 @@ capsflow_test(test_progress LABEL unit SOURCES io/progress_test.cpp LIBS capsflo
 capsflow_test(test_case_plan LABEL unit SOURCES apps/case_plan_test.cpp LIBS capsflow_app)
 capsflow_test(test_cli LABEL integration SOURCES apps/cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_cli capsflow)
+add_subdirectory(fluid)

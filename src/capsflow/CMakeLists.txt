@@ -11,3 +11,4 @@ target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_opti
 
 add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
+add_subdirectory(fluid)

@@ -1,0 +1,135 @@
+#include "capsflow/fluid/operators.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace capsflow::fluid {
+namespace {
+
+// Periodic neighbours.
+inline int up(int i, int n) { return i + 1 == n ? 0 : i + 1; }
+inline int dn(int i, int n) { return i == 0 ? n - 1 : i - 1; }
+
+}  // namespace
+
+void divergence(const Grid& g, const StaggeredVector& u, RealArray& div) {
+  const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        div[c] = (u.x[g.index(j, up(i, g.nx), k)] - u.x[c]) * ihx + (u.y[g.index(j + 1, i, k)] - u.y[c]) * ihy +
+                 (u.z[g.index(j, i, up(k, g.nz))] - u.z[c]) * ihz;
+      }
+}
+
+double max_abs_divergence(const Grid& g, const StaggeredVector& u) {
+  RealArray div(g.size(Location::centre));
+  divergence(g, u, div);
+  double m = 0;
+  for (double d : div) m = std::max(m, std::abs(d));
+  return m;
+}
+
+void gradient(const Grid& g, const RealArray& p, StaggeredVector& grad) {
+  const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j <= g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        grad.y[c] = (j == 0 || j == g.ny) ? 0.0 : (p[c] - p[g.index(j - 1, i, k)]) * ihy;
+        if (j == g.ny) continue;
+        grad.x[c] = (p[c] - p[g.index(j, dn(i, g.nx), k)]) * ihx;
+        grad.z[c] = (p[c] - p[g.index(j, i, dn(k, g.nz))]) * ihz;
+      }
+}
+
+namespace {
+
+// Lap of a field on the centre levels in y (x- or z-faces) with wall values ub, ut via ghosts.
+void laplacian_centred(const Grid& g, const RealArray& f, double ub, double ut, RealArray& lap) {
+  const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        const double fc = f[c];
+        const double fb = j > 0 ? f[g.index(j - 1, i, k)] : 2 * ub - fc;
+        const double ft = j + 1 < g.ny ? f[g.index(j + 1, i, k)] : 2 * ut - fc;
+        lap[c] = (f[g.index(j, up(i, g.nx), k)] - 2 * fc + f[g.index(j, dn(i, g.nx), k)]) * ihx2 +
+                 (ft - 2 * fc + fb) * ihy2 + (f[g.index(j, i, up(k, g.nz))] - 2 * fc + f[g.index(j, i, dn(k, g.nz))]) * ihz2;
+      }
+}
+
+}  // namespace
+
+void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top,
+               StaggeredVector& lap) {
+  laplacian_centred(g, u.x, u_wall_bottom, u_wall_top, lap.x);
+  laplacian_centred(g, u.z, 0.0, 0.0, lap.z);
+  const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j <= g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        if (j == 0 || j == g.ny) {
+          lap.y[c] = 0.0;
+          continue;
+        }
+        const double f = u.y[c];
+        lap.y[c] = (u.y[g.index(j, up(i, g.nx), k)] - 2 * f + u.y[g.index(j, dn(i, g.nx), k)]) * ihx2 +
+                   (u.y[g.index(j + 1, i, k)] - 2 * f + u.y[g.index(j - 1, i, k)]) * ihy2 +
+                   (u.y[g.index(j, i, up(k, g.nz))] - 2 * f + u.y[g.index(j, i, dn(k, g.nz))]) * ihz2;
+      }
+}
+
+void advection(const Grid& g, const StaggeredVector& vel, StaggeredVector& adv) {
+  const RealArray &U = vel.x, &V = vel.y, &W = vel.z;
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
+  auto id = [&](int j, int i, int k) { return g.index(j, i, k); };
+  // u v on the xy-edge (x-face i, y-face jj); zero on the walls where v = 0.
+  auto fxy = [&](int jj, int i, int k) {
+    if (jj == 0 || jj == ny) return 0.0;
+    return 0.25 * (U[id(jj - 1, i, k)] + U[id(jj, i, k)]) * (V[id(jj, dn(i, nx), k)] + V[id(jj, i, k)]);
+  };
+  // u w on the xz-edge (x-face i, z-face kk) at centre level j.
+  auto fxz = [&](int j, int i, int kk) {
+    return 0.25 * (U[id(j, i, dn(kk, nz))] + U[id(j, i, kk)]) * (W[id(j, dn(i, nx), kk)] + W[id(j, i, kk)]);
+  };
+  // v w on the yz-edge (y-face jj, z-face kk); zero on the walls.
+  auto fyz = [&](int jj, int i, int kk) {
+    if (jj == 0 || jj == ny) return 0.0;
+    return 0.25 * (V[id(jj, i, dn(kk, nz))] + V[id(jj, i, kk)]) * (W[id(jj - 1, i, kk)] + W[id(jj, i, kk)]);
+  };
+  auto sq = [](double a) { return a * a; };
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      for (int k = 0; k < nz; ++k) {
+        const std::size_t c = id(j, i, k);
+        const int ip = up(i, nx), im = dn(i, nx), kp = up(k, nz), km = dn(k, nz);
+        if (j < ny) {
+          const double uc = U[c];
+          adv.x[c] = (sq(0.5 * (uc + U[id(j, ip, k)])) - sq(0.5 * (U[id(j, im, k)] + uc))) * ihx +
+                     (fxy(j + 1, i, k) - fxy(j, i, k)) * ihy + (fxz(j, i, kp) - fxz(j, i, k)) * ihz;
+          const double wc = W[c];
+          adv.z[c] = (fxz(j, ip, k) - fxz(j, i, k)) * ihx + (fyz(j + 1, i, k) - fyz(j, i, k)) * ihy +
+                     (sq(0.5 * (wc + W[id(j, i, kp)])) - sq(0.5 * (W[id(j, i, km)] + wc))) * ihz;
+        }
+        if (j == 0 || j == ny) {
+          adv.y[c] = 0.0;
+          continue;
+        }
+        const double vc = V[c];
+        adv.y[c] = (fxy(j, ip, k) - fxy(j, i, k)) * ihx +
+                   (sq(0.5 * (vc + V[id(j + 1, i, k)])) - sq(0.5 * (V[id(j - 1, i, k)] + vc))) * ihy +
+                   (fyz(j, i, kp) - fyz(j, i, k)) * ihz;
+      }
+}
+
+}  // namespace capsflow::fluid

@@ -1,0 +1,30 @@
+#pragma once
+// The second-order staggered (MAC) difference operators in physical space. These define the
+// discrete equations: the spectral solvers invert exactly these operators, and the tests check
+// the solvers' output against them.
+//
+// Wall treatment: v is stored on the wall faces (its wall value, 0); u and w live half a cell from
+// the walls and see the wall velocity through the ghost value u_{-1} = 2 u_wall - u_0 (second-order
+// globally). Inputs are total velocities; wall speeds are those of Grid (u = -+Ly/2, v = w = 0).
+// Units: a derivative divides by length.
+#include "capsflow/fluid/grid.hpp"
+
+namespace capsflow::fluid {
+
+// Div u at the cell centres (units shear rate).
+void divergence(const Grid& g, const StaggeredVector& u, RealArray& div);
+double max_abs_divergence(const Grid& g, const StaggeredVector& u);
+
+// Grad p on the faces (y-component on interior faces; wall levels set to 0).
+void gradient(const Grid& g, const RealArray& p, StaggeredVector& grad);
+
+// Lap u on the faces, each component with its own wall value (u_wall_bottom/top for x, 0 for y, z);
+// y-component on interior faces only (wall levels set to 0).
+void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top,
+               StaggeredVector& lap);
+
+// Advection in divergence form, Div(u u), on the faces (units shear rate^2 x length). Second order;
+// zero for the base shear; uses v = 0 on the walls (no flux through them).
+void advection(const Grid& g, const StaggeredVector& u, StaggeredVector& adv);
+
+}  // namespace capsflow::fluid

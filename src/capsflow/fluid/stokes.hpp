@@ -1,0 +1,80 @@
+#pragma once
+// Exact discrete solve of the (generalised) Stokes problem on the MAC grid, one Fourier mode at a time.
+//
+// Solves, for the perturbation u' (zero on both walls) and the pressure p,
+//     alpha u' - beta Lap_h u' + Grad_h p = f,     Div_h u' = 0,
+// where Lap_h, Grad_h, Div_h are the second-order staggered operators of operators.hpp (walls on
+// y-faces, u and w at the walls by the ghost value u_{-1} = -u_0). alpha = 0, beta = mu gives steady
+// Stokes; alpha = Re/dt, beta = mu/2 gives the Crank-Nicolson step of navier_stokes.hpp. Units:
+// f force per volume (mu*shear rate/length), alpha in rho/time, beta in mu, p in mu*shear rate.
+//
+// Method (docs/fluid.md): FFT in x and z turns Grad_h, Div_h into the symbols g_x = (1 - e^{-i th_x})/hx,
+// g_z likewise (divergence -conj(g)), and the horizontal Laplacian into -k2 with the modified
+// wavenumber k2 = |g_x|^2 + |g_z|^2. Per mode (k2 > 0), with H = alpha - beta (D_yy - k2) (SPD):
+//     H_c u + g_x p = f_x,  H_c w + g_z p = f_z,  H_f v + G p = f_y,  -conj(g_x) u - conj(g_z) w + D v = 0.
+// Eliminating u, w: p = -(r + H_c D v)/k2 with r = -(conj(g_x) f_x + conj(g_z) f_z); then
+//     (k2 H_f + D^T H_c D) v = k2 f_y + G r,   a pentadiagonal SPD system on the interior y-faces,
+// then u, w from the tridiagonal H_c solves. The mode kx = kz = 0 has v = 0 and p from the mean
+// y-momentum (mean pressure zero). The result satisfies the discrete equations to round-off.
+// Forces on the wall faces (v levels 0 and Ny) do no work and are ignored.
+//
+// All factorisations are computed in the constructor; memory: 3 doubles per (mode, interior face)
+// for the pentadiagonal, 1 per (mode, centre level) for the tridiagonal, plus 4 complex spectra.
+#include <cstddef>
+#include <vector>
+
+#include "capsflow/fluid/banded.hpp"
+#include "capsflow/fluid/fft.hpp"
+#include "capsflow/fluid/grid.hpp"
+
+namespace capsflow::fluid {
+
+struct StokesCoefficients {
+  double alpha = 0.0;  // coefficient of u (rho/dt), >= 0
+  double beta = 1.0;   // coefficient of -Lap u (viscosity, or viscosity/2 for Crank-Nicolson), > 0
+};
+
+// The x-z Fourier symbols of the staggered operators, per mode of the half spectrum.
+struct ModeSymbols {
+  std::vector<Complex> gx, gz;  // gradient centre -> face (x, z); divergence symbol is -conj
+  std::vector<double> k2;       // modified wavenumber squared |gx|^2 + |gz|^2, units 1/length^2
+  explicit ModeSymbols(const Grid& g);
+};
+
+class StokesSolver {
+ public:
+  StokesSolver(const Grid& grid, StokesCoefficients c, int threads = 1, Planning planning = Planning::measure);
+
+  // The perturbation problem above: f read, u (zero walls; v wall levels set to 0) and p written.
+  void solve_perturbation(const StaggeredVector& f, StaggeredVector& u, RealArray& p);
+
+  // Steady Stokes (alpha must be 0) with the walls moving at +-Ly/2: out.u = (y,0,0) + u', out.p = p.
+  void solve(const StaggeredVector& f, FlowField& out);
+
+  // The FFTs one solve does (3 forward, 4 inverse), on the solver's buffers: the floor of its cost.
+  void transforms_only(const StaggeredVector& f, StaggeredVector& u, RealArray& p);
+
+  const Grid& grid() const { return grid_; }
+  StokesCoefficients coefficients() const { return c_; }
+  int threads() const { return threads_; }
+  const ModeSymbols& symbols() const { return sym_; }
+  // Bytes held by factorisations and spectral buffers.
+  std::size_t memory_bytes() const;
+
+ private:
+  void factorise();
+  void solve_modes(std::size_t m0, std::size_t m1);
+  void solve_mean_mode();
+
+  Grid grid_;
+  StokesCoefficients c_;
+  int threads_;
+  std::size_t modes_;
+  ModeSymbols sym_;
+  PlaneFft fft_centre_, fft_yface_;
+  SpectralArray su_, sv_, sw_, sp_;  // spectra [level][mode]
+  BatchedTridiagonal h_centre_;      // H_c for all modes, Ny rows
+  BatchedPentadiagonal a_face_;      // k2 H_f + D^T H_c D, Ny-1 rows
+};
+
+}  // namespace capsflow::fluid
