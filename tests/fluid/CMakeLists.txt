@@ -1,3 +1,4 @@
 # Tests of the fluid solver (src/capsflow/fluid), one executable per source file with logic.
 capsflow_test(test_fluid_banded LABEL unit SOURCES banded_test.cpp LIBS capsflow_fluid Eigen3::Eigen)
 capsflow_test(test_fluid_stokes LABEL unit SOURCES stokes_test.cpp LIBS capsflow_fluid Eigen3::Eigen)
+capsflow_test(test_fluid_navier_stokes LABEL unit SOURCES navier_stokes_test.cpp LIBS capsflow_fluid)

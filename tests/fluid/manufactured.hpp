@@ -62,29 +62,54 @@ struct Manufactured {
   // Body force for alpha u' - beta Lap u' + grad p (+ rho (du/dt + (u.grad)u) of the total flow
   // when rho > 0; then alpha should be 0) at the staggered positions, time t.
   StaggeredVector force(const Grid& gr, double t, double alpha, double beta, double rho = 0.0) const {
-    StaggeredVector f(gr);
-    auto fill = [&](Location l, RealArray& out, int comp) {
-      for (int j = 0; j < gr.levels(l); ++j)
-        for (int i = 0; i < gr.nx; ++i)
-          for (int k = 0; k < gr.nz; ++k) {
-            const double x = gr.x(l, i), y = gr.y(l, j), z = gr.z(l, k);
-            const Point q = at(x, y, z, t);
-            double v = alpha * q.u[comp] - beta * q.lap[comp] + q.gradp[comp];
-            if (rho > 0) {
-              // total velocity U = u' + (y,0,0): (U.grad)U_i = sum_j U_j dU_i/dx_j
-              const std::array<double, 3> U{q.u[0] + y, q.u[1], q.u[2]};
-              double adv = 0;
-              for (int m = 0; m < 3; ++m) adv += U[m] * (q.du[comp][m] + (comp == 0 && m == 1 ? 1.0 : 0.0));
-              v += rho * (q.dudt[comp] + adv);
-            }
-            out[gr.index(j, i, k)] = v;
-          }
-    };
-    fill(Location::x_face, f.x, 0);
-    fill(Location::y_face, f.y, 1);
-    fill(Location::z_face, f.z, 2);
-    return f;
+    return Forcing(*this, gr, alpha, beta, rho).at(t);
   }
+
+  // The force split by its time factor, f = T f1 + T' f2 + T^2 f3 (T = cos(omega t)), evaluated on
+  // the grid once so that a time loop only combines three arrays.
+  struct Forcing {
+    Grid grid;
+    double omega;
+    StaggeredVector f1, f2, f3;
+    Forcing(const Manufactured& ms, const Grid& gr, double alpha, double beta, double rho)
+        : grid(gr), omega(ms.omega), f1(gr), f2(gr), f3(gr) {
+      auto fill = [&](Location l, int comp, RealArray& o1, RealArray& o2, RealArray& o3) {
+        for (int j = 0; j < gr.levels(l); ++j)
+          for (int i = 0; i < gr.nx; ++i)
+            for (int k = 0; k < gr.nz; ++k) {
+              const double x = gr.x(l, i), y = gr.y(l, j), z = gr.z(l, k);
+              const Point q = ms.at(x, y, z, 0.0);  // T = 1: the spatial parts
+              double lin = alpha * q.u[comp] - beta * q.lap[comp] + q.gradp[comp], quad = 0;
+              if (rho > 0) {
+                // (U.grad)U with U = u' + (y,0,0): linear part y d_x u'_i + v' delta_i0, quadratic u'.grad u'_i
+                lin += rho * (y * q.du[comp][0] + (comp == 0 ? q.u[1] : 0.0));
+                for (int m = 0; m < 3; ++m) quad += rho * q.u[m] * q.du[comp][m];
+              }
+              const std::size_t at = gr.index(j, i, k);
+              o1[at] = lin;
+              o2[at] = rho * q.u[comp];
+              o3[at] = quad;
+            }
+      };
+      fill(Location::x_face, 0, f1.x, f2.x, f3.x);
+      fill(Location::y_face, 1, f1.y, f2.y, f3.y);
+      fill(Location::z_face, 2, f1.z, f2.z, f3.z);
+    }
+    void at(double t, StaggeredVector& f) const {
+      const double T = std::cos(omega * t), Tt = -omega * std::sin(omega * t);
+      auto comb = [&](const RealArray& a, const RealArray& b, const RealArray& c, RealArray& o) {
+        for (std::size_t i = 0; i < o.size(); ++i) o[i] = T * a[i] + Tt * b[i] + T * T * c[i];
+      };
+      comb(f1.x, f2.x, f3.x, f.x);
+      comb(f1.y, f2.y, f3.y, f.y);
+      comb(f1.z, f2.z, f3.z, f.z);
+    }
+    StaggeredVector at(double t) const {
+      StaggeredVector f(grid);
+      at(t, f);
+      return f;
+    }
+  };
 
   // Exact total velocity and pressure on the grid at time t.
   FlowField exact(const Grid& gr, double t) const {

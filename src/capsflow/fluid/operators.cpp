@@ -10,11 +10,14 @@ namespace {
 inline int up(int i, int n) { return i + 1 == n ? 0 : i + 1; }
 inline int dn(int i, int n) { return i == 0 ? n - 1 : i - 1; }
 
+// Threads only pay off on large grids (and hurt on small ones when cores are shared).
+inline bool worth_threads(const Grid& g) { return g.plane() * static_cast<std::size_t>(g.ny) >= 32768; }
+
 }  // namespace
 
 void divergence(const Grid& g, const StaggeredVector& u, RealArray& div) {
   const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(g))
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
@@ -34,7 +37,7 @@ double max_abs_divergence(const Grid& g, const StaggeredVector& u) {
 
 void gradient(const Grid& g, const RealArray& p, StaggeredVector& grad) {
   const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(g))
   for (int j = 0; j <= g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
@@ -51,7 +54,7 @@ namespace {
 // Lap of a field on the centre levels in y (x- or z-faces) with wall values ub, ut via ghosts.
 void laplacian_centred(const Grid& g, const RealArray& f, double ub, double ut, RealArray& lap) {
   const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(g))
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
@@ -71,7 +74,7 @@ void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, do
   laplacian_centred(g, u.x, u_wall_bottom, u_wall_top, lap.x);
   laplacian_centred(g, u.z, 0.0, 0.0, lap.z);
   const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(g))
   for (int j = 0; j <= g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
@@ -107,7 +110,7 @@ void advection(const Grid& g, const StaggeredVector& vel, StaggeredVector& adv) 
     return 0.25 * (V[id(jj, i, dn(kk, nz))] + V[id(jj, i, kk)]) * (W[id(jj - 1, i, kk)] + W[id(jj, i, kk)]);
   };
   auto sq = [](double a) { return a * a; };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(g))
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i < nx; ++i)
       for (int k = 0; k < nz; ++k) {

@@ -180,7 +180,7 @@ void StokesSolver::solve_perturbation(const StaggeredVector& f, StaggeredVector&
   fft_yface_.forward(f.y.data(), sv_.data());
   fft_centre_.forward(f.z.data(), sw_.data());
   const std::size_t nblocks = (modes_ + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nblocks > 1)
   for (std::size_t bl = 0; bl < nblocks; ++bl) solve_modes(bl * kBlock, std::min(modes_, (bl + 1) * kBlock));
   fft_centre_.inverse(su_.data(), u.x.data());
   fft_yface_.inverse(sv_.data(), u.y.data());

@@ -1,0 +1,58 @@
+#pragma once
+// Navier-Stokes time stepping for the wall-bounded shear flow, second order in time and space.
+//
+//   Re (du/dt + Div(u u)) = -Grad p + Lap u + f,   Div u = 0,   u = (+-Ly/2, 0, 0) on y = +-Ly/2
+// (units: shear rate 1, viscosity 1, density Re; time in 1/shear rate). One step t -> t + dt:
+//   Re (u^{n+1} - u^n)/dt + Grad p^{n+1/2} - (Lap u^{n+1} + Lap u^n)/2 = f^{n+1/2} - Re (3/2 N^n - 1/2 N^{n-1})
+//   Div u^{n+1} = 0,   N = Div(u u) of the total velocity (base shear terms included).
+// Crank-Nicolson viscous terms, Adams-Bashforth 2 advection (first step: N^{-1} = N^0). The
+// velocity-pressure system of each step is solved *coupled and exactly* by the per-mode Stokes
+// solver (alpha = Re/dt, beta = 1/2) for the perturbation u - (y,0,0): there is no splitting, so no
+// projection boundary error at all; the pressure returned is p^{n+1/2}, and no previous pressure is
+// needed to continue. Everything is allocated in the constructor; step() allocates nothing.
+//
+// Restart state (bit-for-bit): flow().u (velocity at time()), previous_advection() (N^{n-1}, valid
+// when has_previous_advection()), time(), steps(), dt. flow().p is output, not state.
+#include "capsflow/fluid/grid.hpp"
+#include "capsflow/fluid/stokes.hpp"
+
+namespace capsflow::fluid {
+
+class NavierStokes {
+ public:
+  // re > 0, dt > 0. Starts from the base shear at t = 0.
+  NavierStokes(const Grid& grid, double re, double dt, int threads = 1, Planning planning = Planning::measure);
+
+  // One step with the body force f (force per volume) evaluated at time() + dt/2.
+  void step(const StaggeredVector& f);
+
+  // Initial conditions (also reset time, step count and advection history).
+  void set_shear();  // u = (y, 0, 0)
+  void set_rest();   // u = 0 inside, walls moving (impulsive start)
+
+  FlowField& flow() { return flow_; }
+  const FlowField& flow() const { return flow_; }
+  StaggeredVector& previous_advection() { return adv_prev_; }
+  bool has_previous_advection() const { return has_prev_; }
+  void set_previous_advection_valid(bool v) { has_prev_ = v; }
+  double time() const { return t_; }
+  void set_time(double t) { t_ = t; }
+  long steps() const { return steps_; }
+  void set_steps(long n) { steps_ = n; }
+  double dt() const { return dt_; }
+  double reynolds() const { return re_; }
+  const Grid& grid() const { return grid_; }
+  StokesSolver& stokes() { return stokes_; }
+
+ private:
+  Grid grid_;
+  double re_, dt_;
+  StokesSolver stokes_;
+  FlowField flow_;
+  StaggeredVector adv_, adv_prev_, lap_, rhs_;
+  bool has_prev_ = false;
+  double t_ = 0;
+  long steps_ = 0;
+};
+
+}  // namespace capsflow::fluid
