@@ -1,0 +1,197 @@
+// Catches: a wrong variable-viscosity stress divergence (must reduce to mu Lap_h on divergence-free
+// fields for constant mu; must give the exact piecewise-linear layered shear flow), a GMRES that
+// does not converge or converges to the wrong answer (manufactured solution with smooth mu(x,y,z)
+// converging at second order, for lambda = 0.1, 2, 10), a missing base-shear term (layered flow),
+// wrong edge averaging of the indicator, and a non-converged solve that does not throw.
+#include "capsflow/fluid/viscosity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "capsflow/core/error.hpp"
+#include "capsflow/fluid/operators.hpp"
+#include "manufactured.hpp"
+
+using namespace capsflow;
+using namespace capsflow::fluid;
+using test::max_abs;
+
+namespace {
+
+// mu = 1 + (lambda - 1) I, I = (1 + cos ax)(1 + cos cz) cos^2(pi eta/2) / 4: smooth, periodic, 1 at the walls.
+struct SmoothViscosity {
+  double lx, ly, lz, lambda;
+  double I(double x, double y, double z, std::array<double, 3>* grad) const {
+    const double a = 2 * std::numbers::pi / lx, c = 2 * std::numbers::pi / lz, e = 2 * y / ly;
+    const double X = 1 + std::cos(a * x), Z = 1 + std::cos(c * z), C = std::cos(std::numbers::pi * e / 2);
+    if (grad != nullptr)
+      *grad = {-a * std::sin(a * x) * Z * C * C / 4,
+               X * Z * 2 * C * (-std::sin(std::numbers::pi * e / 2)) * (std::numbers::pi / ly) / 4,
+               X * (-c * std::sin(c * z)) * C * C / 4};
+    return X * Z * C * C / 4;
+  }
+  double mu(double x, double y, double z) const { return 1 + (lambda - 1) * I(x, y, z, nullptr); }
+};
+
+// f = -Div[mu (Grad u + Grad u^T)] + Grad p for the manufactured total flow (steady Stokes).
+StaggeredVector variable_force(const test::Manufactured& ms, const SmoothViscosity& sv, const Grid& g) {
+  StaggeredVector f(g);
+  auto fill = [&](Location l, RealArray& out, int comp) {
+    for (int j = 0; j < g.levels(l); ++j)
+      for (int i = 0; i < g.nx; ++i)
+        for (int k = 0; k < g.nz; ++k) {
+          const double x = g.x(l, i), y = g.y(l, j), z = g.z(l, k);
+          const auto q = ms.at(x, y, z, 0.0);
+          std::array<double, 3> gi;
+          const double mu = 1 + (sv.lambda - 1) * sv.I(x, y, z, &gi);
+          auto du = q.du;
+          du[0][1] += 1.0;  // base shear
+          double v = -mu * q.lap[comp] + q.gradp[comp];
+          for (int m = 0; m < 3; ++m) v -= (sv.lambda - 1) * gi[m] * (du[comp][m] + du[m][comp]);
+          out[g.index(j, i, k)] = v;
+        }
+  };
+  fill(Location::x_face, f.x, 0);
+  fill(Location::y_face, f.y, 1);
+  fill(Location::z_face, f.z, 2);
+  return f;
+}
+
+}  // namespace
+
+TEST(ViscosityField, IndicatorIsAveragedToTheEdges) {
+  const Grid g(4, 3, 4, 1.0, 1.0, 1.0);
+  RealArray ind(g.size(Location::centre), 0.0);
+  ind[g.index(0, 1, 2)] = 1.0;  // one cell at the bottom wall
+  const auto mu = ViscosityField::from_indicator(g, ind, 5.0);
+  EXPECT_DOUBLE_EQ(mu.centre[g.index(0, 1, 2)], 5.0);
+  EXPECT_DOUBLE_EQ(mu.xy[g.index(0, 1, 2)], 3.0);   // wall edge: 2 centres (1 and 5)
+  EXPECT_DOUBLE_EQ(mu.xy[g.index(1, 2, 2)], 2.0);   // interior edge: 4 centres
+  EXPECT_DOUBLE_EQ(mu.xz[g.index(0, 2, 3)], 2.0);
+  EXPECT_DOUBLE_EQ(mu.yz[g.index(0, 1, 2)], 3.0);
+  EXPECT_DOUBLE_EQ(mu.xy[g.index(2, 1, 2)], 1.0);   // not touching the cell
+  EXPECT_DOUBLE_EQ(mu.max(), 5.0);
+  EXPECT_DOUBLE_EQ(mu.min(), 1.0);
+}
+
+TEST(ViscousStress, ConstantViscosityGivesMuLaplacianOnDivergenceFreeFields) {
+  const Grid g(12, 10, 8, 2.0, 2.0, 1.5);
+  StokesSolver s(g, {0.0, 1.0}, 1, Planning::estimate);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> d(-1, 1);
+  StaggeredVector f(g);
+  for (auto* a : {&f.x, &f.y, &f.z})
+    for (auto& v : *a) v = d(rng);
+  FlowField out(g);
+  s.solve(f, out);  // divergence-free, walls moving
+  ViscosityField mu(g);
+  for (auto* a : {&mu.centre, &mu.xy, &mu.xz, &mu.yz}) std::fill(a->begin(), a->end(), 3.0);
+  StaggeredVector vs(g), lap(g);
+  viscous_stress_divergence(g, mu, out.u, g.wall_u_bottom(), g.wall_u_top(), vs);
+  laplacian(g, out.u, g.wall_u_bottom(), g.wall_u_top(), lap);
+  double err = 0;
+  for (auto [a, b] : {std::pair{&vs.x, &lap.x}, {&vs.y, &lap.y}, {&vs.z, &lap.z}})
+    for (std::size_t q = 0; q < a->size(); ++q) err = std::max(err, std::abs((*a)[q] - 3.0 * (*b)[q]));
+  EXPECT_LT(err, 1e-11 * max_abs(lap.x));
+  EXPECT_GT(max_abs(lap.y), 1e-3);
+}
+
+// mu = 1 below y_c, lambda above (interface on a cell-centre level): constant shear stress tau,
+// u piecewise linear; the discrete solution is exact.
+TEST(VariableViscositySolver, LayeredViscosityGivesTheExactPiecewiseLinearShear) {
+  const Grid g(8, 24, 6, 2.0, 2.0, 1.5);
+  const int jc = 15;
+  const double yc = g.y(Location::centre, jc);
+  for (double lambda : {0.1, 2.0, 10.0}) {
+    const auto mu = ViscosityField::from_function(g, [&](double, double y, double) { return y > yc ? lambda : 1.0; });
+    const double mu0 = preconditioner_viscosity(mu.min(), mu.max());
+    VariableViscositySolver vs(g, 0.0, 1.0, mu0, {1e-12, 300, 30}, 1, Planning::estimate);
+    FlowField out(g);
+    const KrylovReport rep = vs.solve(mu, StaggeredVector(g), out);
+    const double tau = 2.0 / ((yc + 1) + (1 - yc) / lambda);
+    double err = 0;
+    for (int j = 0; j < g.ny; ++j) {
+      const double y = g.y(Location::x_face, j);
+      const double ex = y <= yc ? -1 + tau * (y + 1) : 1 - tau / lambda * (1 - y);
+      for (std::size_t q = 0; q < g.plane(); ++q) err = std::max(err, std::abs(out.u.x[g.index(j, 0, 0) + q] - ex));
+    }
+    std::printf("layered lambda=%g: %d GMRES iterations (mu0 %.3f), max error %.2e, max|div| %.1e\n", lambda,
+                rep.iterations, mu0, err, max_abs_divergence(g, out.u));
+    EXPECT_LT(err, 1e-9);
+    EXPECT_LT(max_abs(out.u.y), 1e-9);
+    EXPECT_LT(max_abs_divergence(g, out.u), 1e-12);
+  }
+}
+
+TEST(VariableViscositySolver, ConstantViscosityReproducesTheStokesSolver) {
+  const Grid g(12, 10, 8, 2.0, 2.0, 1.5);
+  const test::Manufactured ms{2.0, 2.0, 1.5, 0.0};
+  const StaggeredVector f = ms.force(g, 0.0, 0.0, 1.0);
+  StokesSolver s(g, {0.0, 1.0}, 1, Planning::estimate);
+  FlowField ref(g), out(g);
+  s.solve(f, ref);
+  VariableViscositySolver vs(g, 0.0, 1.0, 1.0, {1e-12, 50, 10}, 1, Planning::estimate);
+  const auto rep = vs.solve(ViscosityField(g), f, out);
+  EXPECT_LE(rep.iterations, 1);
+  EXPECT_LT(test::velocity_error(out.u, ref.u), 1e-12);
+  EXPECT_LT(test::pressure_error(out.p, ref.p), 1e-11);
+}
+
+TEST(VariableViscositySolver, ManufacturedSolutionWithSmoothViscosityConvergesAtSecondOrder) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
+  const SmoothViscosity sv{ms.lx, ms.ly, ms.lz, 2.0};
+  double prev = 0;
+  for (int r : {1, 2, 4}) {
+    const Grid g(12 * r, 16 * r, 10 * r, ms.lx, ms.ly, ms.lz);
+    const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
+    VariableViscositySolver vs(g, 0.0, 1.0, preconditioner_viscosity(mu.min(), mu.max()), {1e-10, 200, 30}, 2,
+                               Planning::estimate);
+    FlowField out(g);
+    const auto rep = vs.solve(mu, variable_force(ms, sv, g), out);
+    const double err = test::velocity_error(out.u, ms.exact(g, 0.0).u), div = max_abs_divergence(g, out.u);
+    if (prev > 0) {
+      const double order = std::log2(prev / err);
+      std::printf("smooth mu MMS %dx%dx%d: |e_u| %.3e (order %.2f), %d iterations, max|div| %.1e\n", g.nx, g.ny, g.nz,
+                  err, order, rep.iterations, div);
+      EXPECT_GE(order, 1.8);
+    } else {
+      std::printf("smooth mu MMS %dx%dx%d: |e_u| %.3e, %d iterations, max|div| %.1e\n", g.nx, g.ny, g.nz, err,
+                  rep.iterations, div);
+    }
+    EXPECT_LT(div, 1e-11);
+    prev = err;
+  }
+}
+
+TEST(VariableViscositySolver, ConvergesForViscosityRatiosFromATenthToTen) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
+  const Grid g(24, 32, 20, ms.lx, ms.ly, ms.lz);
+  for (double lambda : {0.1, 2.0, 10.0}) {
+    const SmoothViscosity sv{ms.lx, ms.ly, ms.lz, lambda};
+    const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
+    VariableViscositySolver vs(g, 0.0, 1.0, preconditioner_viscosity(mu.min(), mu.max()), {1e-10, 200, 30}, 2,
+                               Planning::estimate);
+    FlowField out(g);
+    const auto rep = vs.solve(mu, variable_force(ms, sv, g), out);
+    const double err = test::velocity_error(out.u, ms.exact(g, 0.0).u);
+    std::printf("smooth mu lambda=%g on %dx%dx%d: %d GMRES iterations, residual %.1e, |e_u| %.3e\n", lambda, g.nx, g.ny,
+                g.nz, rep.iterations, rep.residual, err);
+    EXPECT_LE(rep.residual, 1e-10);
+    EXPECT_LT(err, 0.05);  // discretisation error only (Stokes with mu = 1 on this grid: 2.2e-2)
+    EXPECT_LT(max_abs_divergence(g, out.u), 1e-11);
+  }
+}
+
+TEST(VariableViscositySolver, ThrowsWhenGmresDoesNotConverge) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
+  const Grid g(12, 16, 10, ms.lx, ms.ly, ms.lz);
+  const SmoothViscosity sv{ms.lx, ms.ly, ms.lz, 10.0};
+  const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
+  VariableViscositySolver vs(g, 0.0, 1.0, 1.0, {1e-14, 3, 30}, 1, Planning::estimate);
+  FlowField out(g);
+  EXPECT_THROW(vs.solve(mu, variable_force(ms, sv, g), out), NumericalError);
+}
