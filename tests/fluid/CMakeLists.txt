@@ -3,3 +3,4 @@ capsflow_test(test_fluid_banded LABEL unit SOURCES banded_test.cpp LIBS capsflow
 capsflow_test(test_fluid_stokes LABEL unit SOURCES stokes_test.cpp LIBS capsflow_fluid Eigen3::Eigen)
 capsflow_test(test_fluid_navier_stokes LABEL unit SOURCES navier_stokes_test.cpp LIBS capsflow_fluid)
 capsflow_test(test_fluid_viscosity LABEL unit SOURCES viscosity_test.cpp LIBS capsflow_fluid)
+capsflow_test(test_fluid_diagnostics LABEL unit SOURCES diagnostics_test.cpp LIBS capsflow_fluid)

@@ -1,0 +1,105 @@
+#include "capsflow/fluid/diagnostics.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "capsflow/core/error.hpp"
+#include "capsflow/fluid/operators.hpp"
+
+namespace capsflow::fluid {
+namespace {
+
+// sum over the plane at level j of f(a[q]).
+template <class F>
+std::vector<double> level_sums(const Grid& g, const RealArray& a, int levels, F f) {
+  std::vector<double> s(levels, 0.0);
+#pragma omp parallel for schedule(static) if (g.plane() * static_cast<std::size_t>(levels) >= 32768)
+  for (int j = 0; j < levels; ++j) {
+    const double* p = a.data() + g.index(j, 0, 0);
+    double t = 0;
+    for (std::size_t q = 0; q < g.plane(); ++q) t += f(p[q]);
+    s[j] = t;
+  }
+  return s;
+}
+
+double total(const std::vector<double>& s) {
+  double t = 0;
+  for (double v : s) t += v;
+  return t;
+}
+
+double plane_mean(const Grid& g, const RealArray& a, int j) {
+  const double* p = a.data() + g.index(j, 0, 0);
+  double t = 0;
+  for (std::size_t q = 0; q < g.plane(); ++q) t += p[q];
+  return t / static_cast<double>(g.plane());
+}
+
+}  // namespace
+
+double kinetic_energy(const Grid& g, const StaggeredVector& u) {
+  auto sq = [](double v) { return v * v; };
+  const double s = total(level_sums(g, u.x, g.ny, sq)) + total(level_sums(g, u.y, g.ny + 1, sq)) +
+                   total(level_sums(g, u.z, g.ny, sq));
+  return 0.5 * s * g.hx * g.hy * g.hz;
+}
+
+double wall_shear_bottom(const Grid& g, const StaggeredVector& u, double mu_wall) {
+  return mu_wall * 2 * (plane_mean(g, u.x, 0) - g.wall_u_bottom()) / g.hy;
+}
+
+double wall_shear_top(const Grid& g, const StaggeredVector& u, double mu_wall) {
+  return mu_wall * 2 * (g.wall_u_top() - plane_mean(g, u.x, g.ny - 1)) / g.hy;
+}
+
+double flow_rate(const Grid& g, const StaggeredVector& u) {
+  return total(level_sums(g, u.x, g.ny, [](double v) { return v; })) / static_cast<double>(g.plane()) * g.hy;
+}
+
+FluidDiagnostics diagnose(const Grid& g, const FlowField& f, double t) {
+  FluidDiagnostics d;
+  d.t = t;
+  d.kinetic_energy = kinetic_energy(g, f.u);
+  d.wall_shear_top = wall_shear_top(g, f.u);
+  d.wall_shear_bottom = wall_shear_bottom(g, f.u);
+  d.flow_rate = flow_rate(g, f.u);
+  d.max_divergence = max_abs_divergence(g, f.u);
+  return d;
+}
+
+std::string fluid_csv_header() { return "t,kinetic_energy,wall_shear_top,wall_shear_bottom,flow_rate,max_divergence"; }
+
+std::string fluid_csv_row(const FluidDiagnostics& d) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", d.t, d.kinetic_energy, d.wall_shear_top,
+                d.wall_shear_bottom, d.flow_rate, d.max_divergence);
+  return buf;
+}
+
+Slice slice_xy(const Grid& g, const RealArray& field, Location l, int k) {
+  if (k < 0 || k >= g.nz) throw ConfigError("slice_xy: z-index " + std::to_string(k) + " outside the grid");
+  Slice s;
+  s.n_a = g.levels(l);
+  s.n_b = g.nx;
+  for (int j = 0; j < s.n_a; ++j) s.coord_a.push_back(g.y(l, j));
+  for (int i = 0; i < s.n_b; ++i) s.coord_b.push_back(g.x(l, i));
+  s.values.resize(static_cast<std::size_t>(s.n_a) * s.n_b);
+  for (int j = 0; j < s.n_a; ++j)
+    for (int i = 0; i < s.n_b; ++i) s.values[static_cast<std::size_t>(j) * s.n_b + i] = field[g.index(j, i, k)];
+  return s;
+}
+
+Slice slice_xz(const Grid& g, const RealArray& field, Location l, int j) {
+  if (j < 0 || j >= g.levels(l)) throw ConfigError("slice_xz: y-level " + std::to_string(j) + " outside the grid");
+  Slice s;
+  s.n_a = g.nx;
+  s.n_b = g.nz;
+  for (int i = 0; i < s.n_a; ++i) s.coord_a.push_back(g.x(l, i));
+  for (int k = 0; k < s.n_b; ++k) s.coord_b.push_back(g.z(l, k));
+  s.values.assign(field.begin() + static_cast<std::ptrdiff_t>(g.index(j, 0, 0)),
+                  field.begin() + static_cast<std::ptrdiff_t>(g.index(j, 0, 0) + g.plane()));
+  return s;
+}
+
+}  // namespace capsflow::fluid

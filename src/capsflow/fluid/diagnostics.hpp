@@ -1,0 +1,44 @@
+#pragma once
+// Diagnostics of a flow field on the MAC grid, and plane slices for output.
+//
+// Sums are taken per y-level and added in a fixed order, so the values are bitwise independent of
+// the thread count.
+#include <string>
+#include <vector>
+
+#include "capsflow/fluid/grid.hpp"
+
+namespace capsflow::fluid {
+
+// E = 1/2 int |u|^2 dV of the total velocity, per unit density (multiply by rho = Re for the energy;
+// units shear rate^2 length^5). Each component summed over its own points times hx hy hz.
+double kinetic_energy(const Grid& g, const StaggeredVector& u);
+
+// Mean wall shear stress mu du/dy on each wall, averaged over x and z (units mu*shear rate),
+// from the one-sided difference through the ghost value: 2 (u_0 - u_wall)/hy at the bottom,
+// 2 (u_wall - u_{Ny-1})/hy at the top. mu_wall is the viscosity at the walls (1 for the outer fluid).
+double wall_shear_bottom(const Grid& g, const StaggeredVector& u, double mu_wall = 1.0);
+double wall_shear_top(const Grid& g, const StaggeredVector& u, double mu_wall = 1.0);
+
+// Flow rate per unit span, Q = (1/(Lx Lz)) int u dV (units shear rate x length^2); 0 for pure shear.
+double flow_rate(const Grid& g, const StaggeredVector& u);
+
+struct FluidDiagnostics {
+  double t = 0, kinetic_energy = 0, wall_shear_top = 0, wall_shear_bottom = 0, flow_rate = 0, max_divergence = 0;
+};
+FluidDiagnostics diagnose(const Grid& g, const FlowField& f, double t);
+// The columns of fluid.csv: t, kinetic_energy, wall_shear_top, wall_shear_bottom, flow_rate, max_divergence.
+std::string fluid_csv_header();
+std::string fluid_csv_row(const FluidDiagnostics& d);  // %.17g, no trailing newline
+
+// A plane of one field: values[a * n_b + b] at (coord_a[a], coord_b[b]).
+struct Slice {
+  int n_a = 0, n_b = 0;
+  std::vector<double> coord_a, coord_b, values;
+};
+// The x-y plane at z-index k (a = y-level, b = x-index) of a field at location l.
+Slice slice_xy(const Grid& g, const RealArray& field, Location l, int k);
+// The x-z plane at y-level j (a = x-index, b = z-index).
+Slice slice_xz(const Grid& g, const RealArray& field, Location l, int j);
+
+}  // namespace capsflow::fluid
