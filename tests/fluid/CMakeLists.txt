@@ -4,3 +4,6 @@ capsflow_test(test_fluid_stokes LABEL unit SOURCES stokes_test.cpp LIBS capsflow
 capsflow_test(test_fluid_navier_stokes LABEL unit SOURCES navier_stokes_test.cpp LIBS capsflow_fluid)
 capsflow_test(test_fluid_viscosity LABEL unit SOURCES viscosity_test.cpp LIBS capsflow_fluid)
 capsflow_test(test_fluid_diagnostics LABEL unit SOURCES diagnostics_test.cpp LIBS capsflow_fluid)
+capsflow_test(test_fluid_grid LABEL unit SOURCES grid_test.cpp LIBS capsflow_fluid)
+capsflow_test(test_fluid_fft LABEL unit SOURCES fft_test.cpp LIBS capsflow_fluid)
+capsflow_test(test_fluid_operators LABEL unit SOURCES operators_test.cpp LIBS capsflow_fluid)

@@ -1,0 +1,81 @@
+// Catches: errors in the physical-space MAC stencils that define the discrete equations: advection
+// that is not zero for the base shear or not second-order accurate (including next to the walls),
+// a divergence/gradient pair whose composition is not -k2 (the modified wavenumber the spectral
+// solver uses), and a divergence that is not second order on a divergence-free field.
+#include "capsflow/fluid/operators.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "manufactured.hpp"
+
+using namespace capsflow::fluid;
+using test::max_abs;
+
+TEST(Operators, AdvectionOfTheBaseShearIsZero) {
+  const Grid g(6, 8, 5, 2.0, 2.0, 1.0);
+  FlowField f(g);
+  set_shear(g, f);
+  StaggeredVector adv(g);
+  advection(g, f.u, adv);
+  EXPECT_EQ(max_abs(adv.x), 0.0);
+  EXPECT_EQ(max_abs(adv.y), 0.0);
+  EXPECT_EQ(max_abs(adv.z), 0.0);
+}
+
+TEST(Operators, AdvectionIsSecondOrderAccurate) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
+  double prev = 0;
+  for (int r : {1, 2, 4}) {
+    const Grid g(12 * r, 16 * r, 10 * r, ms.lx, ms.ly, ms.lz);
+    const FlowField ex = ms.exact(g, 0.0);
+    StaggeredVector adv(g);
+    advection(g, ex.u, adv);
+    const StaggeredVector exact_adv = [&] {  // rho (u.grad)u of the total flow, rho = 1, from the MMS force
+      const StaggeredVector with = ms.force(g, 0.0, 0.0, 1.0, 1.0), without = ms.force(g, 0.0, 0.0, 1.0, 0.0);
+      StaggeredVector d(g);
+      for (std::size_t q = 0; q < d.x.size(); ++q) d.x[q] = with.x[q] - without.x[q];
+      for (std::size_t q = 0; q < d.y.size(); ++q) d.y[q] = with.y[q] - without.y[q];
+      for (std::size_t q = 0; q < d.z.size(); ++q) d.z[q] = with.z[q] - without.z[q];
+      return d;
+    }();
+    double err = 0;  // interior y-faces only for v (walls carry no equation)
+    err = std::max(test::max_abs_diff(adv.x, exact_adv.x), test::max_abs_diff(adv.z, exact_adv.z));
+    for (int j = 1; j < g.ny; ++j)
+      for (std::size_t q = g.index(j, 0, 0); q < g.index(j + 1, 0, 0); ++q) err = std::max(err, std::abs(adv.y[q] - exact_adv.y[q]));
+    if (prev > 0) {
+      std::printf("advection %dx%dx%d: max error %.3e (order %.2f)\n", g.nx, g.ny, g.nz, err, std::log2(prev / err));
+      EXPECT_GE(std::log2(prev / err), 1.8);
+    }
+    prev = err;
+  }
+}
+
+TEST(Operators, DivergenceOfGradientIsMinusModifiedWavenumberSquared) {
+  const Grid g(8, 6, 10, 2.0, 1.0, 3.0);
+  RealArray p(g.size(Location::centre)), div(g.size(Location::centre));
+  const double tx = 2 * std::numbers::pi * 3 / g.nx, tz = 2 * std::numbers::pi * 2 / g.nz;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) p[g.index(j, i, k)] = std::cos(tx * i + tz * k + 0.4);  // y-independent
+  StaggeredVector grad(g);
+  gradient(g, p, grad);
+  divergence(g, grad, div);
+  const double k2 = std::pow(2 / g.hx * std::sin(tx / 2), 2) + std::pow(2 / g.hz * std::sin(tz / 2), 2);
+  double err = 0;
+  for (int j = 1; j < g.ny - 1; ++j)  // away from the walls, where grad_y p = 0 on the wall faces
+    for (int q = 0; q < static_cast<int>(g.plane()); ++q)
+      err = std::max(err, std::abs(div[g.index(j, 0, 0) + q] + k2 * p[g.index(j, 0, 0) + q]));
+  EXPECT_LT(err, 1e-12 * k2);
+}
+
+TEST(Operators, DivergenceOfASampledDivergenceFreeFieldIsSecondOrder) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
+  const double e1 = max_abs_divergence(Grid(12, 16, 10, 3, 2, 2), ms.exact(Grid(12, 16, 10, 3, 2, 2), 0).u);
+  const double e2 = max_abs_divergence(Grid(24, 32, 20, 3, 2, 2), ms.exact(Grid(24, 32, 20, 3, 2, 2), 0).u);
+  std::printf("divergence of sampled field: %.3e -> %.3e (order %.2f)\n", e1, e2, std::log2(e1 / e2));
+  EXPECT_GE(std::log2(e1 / e2), 1.8);
+}
