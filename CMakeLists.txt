@@ -5,6 +5,7 @@ project(capsflow VERSION 0.1.0 LANGUAGES C CXX
 option(CAPSFLOW_WERROR "Treat compiler warnings as errors" ON)
 option(CAPSFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CAPSFLOW_TESTS "Build the tests" ON)
+option(CAPSFLOW_BENCH "Build the benchmarks (bench/, Google Benchmark)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -54,4 +55,9 @@ if(CAPSFLOW_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(CAPSFLOW_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
 endif()

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "capsflow/core/error.hpp"
-#include "capsflow/fluid/operators.hpp"
 
 namespace capsflow::fluid {
 namespace {
@@ -24,7 +23,6 @@ NavierStokes::NavierStokes(const Grid& grid, double re, double dt, int threads, 
       flow_(grid),
       adv_(grid),
       adv_prev_(grid),
-      lap_(grid),
       rhs_(grid) {
   set_shear();
 }
@@ -41,27 +39,120 @@ void NavierStokes::set_rest() {
   std::fill(flow_.u.x.begin(), flow_.u.x.end(), 0.0);
 }
 
+namespace {
+
+inline double sq(double a) { return a * a; }
+
+// Runs body(k, k-1, k+1) over one periodic row, the wrap-around points peeled off so the
+// middle loop has plain neighbours.
+template <class F>
+__attribute__((always_inline)) inline void periodic_row(int nz, F&& body) {
+  body(0, nz - 1, 1 % nz);
+#pragma omp simd
+  for (int k = 1; k < nz - 1; ++k) body(k, k - 1, k + 1);
+  if (nz > 1) body(nz - 1, nz - 2, 0);
+}
+
+}  // namespace
+
+// One fused pass per component: N^n = Div(u u) (kept for the next step), Lap u, and
+//   rhs = (Re/dt) u' + Lap u'/2 - Re (3/2 N^n - 1/2 N^{n-1}) + f.
+// Same stencils as operators.hpp (advection, laplacian), written with row pointers; fusing them
+// reads u once instead of three times.
+void NavierStokes::build_rhs(const StaggeredVector& f) {
+  const Grid& g = grid_;
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
+  const double ihx2 = ihx * ihx, ihy2 = ihy * ihy, ihz2 = ihz * ihz;
+  const double a = re_ / dt_, re = re_;
+  // AB2 weights; the first step has no N^{n-1} and uses N^n alone (adv_prev_ is finite: zeros).
+  const double c1 = has_prev_ ? 1.5 : 1.0, c0 = has_prev_ ? 0.5 : 0.0;
+  const double ubw = g.wall_u_bottom(), utw = g.wall_u_top();
+  const double *U = flow_.u.x.data(), *V = flow_.u.y.data(), *W = flow_.u.z.data();
+  auto row = [&](const double* base, int j, int i) { return base + g.index(j, i, 0); };
+  auto combine = [&](double u_pert, double lap, double n, double np, double force) __attribute__((always_inline)) {
+    return a * u_pert + 0.5 * lap - re * (c1 * n - c0 * np) + force;
+  };
+  const bool threads = g.plane() * static_cast<std::size_t>(ny) >= 32768;
+#pragma omp parallel for schedule(static) num_threads(stokes_.threads()) if (threads)
+  for (int j = 0; j <= ny; ++j) {
+    const bool bot = j == 0, top = j + 1 >= ny;  // for centre levels: touching a wall
+    // Branch-free wall handling (so the rows vectorise): nb, nt are 0 next to a wall, 1 elsewhere.
+    const double nb = bot ? 0.0 : 1.0, nt = top ? 0.0 : 1.0;
+    for (int i = 0; i < nx; ++i) {
+      const int ip = i + 1 == nx ? 0 : i + 1, im = i == 0 ? nx - 1 : i - 1;
+      const std::size_t o = g.index(j, i, 0);
+      if (j < ny) {
+        // x-momentum at x-faces, z-momentum at z-faces (centre levels j).
+        const double *Uc = row(U, j, i), *Uip = row(U, j, ip), *Uim = row(U, j, im);
+        const double *Ujm = bot ? Uc : row(U, j - 1, i), *Ujp = top ? Uc : row(U, j + 1, i);
+        const double *Vj = row(V, j, i), *Vjim = row(V, j, im), *Vjp = row(V, j + 1, i), *Vjpim = row(V, j + 1, im);
+        const double *Wc = row(W, j, i), *Wim = row(W, j, im), *Wip = row(W, j, ip);
+        const double *Wjm = bot ? Wc : row(W, j - 1, i), *Wjp = top ? Wc : row(W, j + 1, i);
+        const double *Uipr = Uip;
+        const double ybase = g.y(Location::x_face, j);
+        double *nxo = adv_.x.data() + o, *rxo = rhs_.x.data() + o;
+        const double *npx = adv_prev_.x.data() + o, *fx = f.x.data() + o;
+        double *nzo = adv_.z.data() + o, *rzo = rhs_.z.data() + o;
+        const double *npz = adv_prev_.z.data() + o, *fz = f.z.data() + o;
+        periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
+          const double uc = Uc[k];
+          const double fxy_t = nt * 0.25 * (uc + Ujp[k]) * (Vjpim[k] + Vjp[k]);
+          const double fxy_b = nb * 0.25 * (Ujm[k] + uc) * (Vjim[k] + Vj[k]);
+          const double fxz_p = 0.25 * (uc + Uc[kp]) * (Wim[kp] + Wc[kp]);
+          const double fxz_m = 0.25 * (Uc[km] + uc) * (Wim[k] + Wc[k]);
+          const double nxv = (sq(0.5 * (uc + Uip[k])) - sq(0.5 * (Uim[k] + uc))) * ihx + (fxy_t - fxy_b) * ihy +
+                             (fxz_p - fxz_m) * ihz;
+          const double ub = nb * Ujm[k] + (1 - nb) * (2 * ubw - uc), ut = nt * Ujp[k] + (1 - nt) * (2 * utw - uc);
+          const double lapx = (Uip[k] - 2 * uc + Uim[k]) * ihx2 + (ut - 2 * uc + ub) * ihy2 +
+                              (Uc[kp] - 2 * uc + Uc[km]) * ihz2;
+          nxo[k] = nxv;
+          rxo[k] = combine(uc - ybase, lapx, nxv, npx[k], fx[k]);
+
+          const double wc = Wc[k];
+          const double fxz_ip = 0.25 * (Uipr[km] + Uipr[k]) * (wc + Wip[k]);
+          const double fyz_t = nt * 0.25 * (Vjp[km] + Vjp[k]) * (wc + Wjp[k]);
+          const double fyz_b = nb * 0.25 * (Vj[km] + Vj[k]) * (Wjm[k] + wc);
+          const double nzv = (fxz_ip - fxz_m) * ihx + (fyz_t - fyz_b) * ihy +
+                             (sq(0.5 * (wc + Wc[kp])) - sq(0.5 * (Wc[km] + wc))) * ihz;
+          const double wb = nb * Wjm[k] - (1 - nb) * wc, wt = nt * Wjp[k] - (1 - nt) * wc;
+          const double lapz = (Wip[k] - 2 * wc + Wim[k]) * ihx2 + (wt - 2 * wc + wb) * ihy2 +
+                              (Wc[kp] - 2 * wc + Wc[km]) * ihz2;
+          nzo[k] = nzv;
+          rzo[k] = combine(wc, lapz, nzv, npz[k], fz[k]);
+        });
+      }
+      // y-momentum at interior y-faces j (walls: no equation).
+      double *nyo = adv_.y.data() + o, *ryo = rhs_.y.data() + o;
+      if (j == 0 || j == ny) {
+        for (int k = 0; k < nz; ++k) nyo[k] = ryo[k] = 0.0;
+        continue;
+      }
+      const double *Vc = row(V, j, i), *Vip = row(V, j, ip), *Vim = row(V, j, im), *Vjm = row(V, j - 1, i),
+                   *Vjp = row(V, j + 1, i);
+      const double *Ul = row(U, j - 1, i), *Uu = row(U, j, i), *Ulp = row(U, j - 1, ip), *Uup = row(U, j, ip);
+      const double *Wl = row(W, j - 1, i), *Wu = row(W, j, i);
+      const double *npy = adv_prev_.y.data() + o, *fy = f.y.data() + o;
+      periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
+        const double vc = Vc[k];
+        const double fxy_i = 0.25 * (Ul[k] + Uu[k]) * (Vim[k] + vc);
+        const double fxy_ip = 0.25 * (Ulp[k] + Uup[k]) * (vc + Vip[k]);
+        const double fyz_m = 0.25 * (Vc[km] + vc) * (Wl[k] + Wu[k]);
+        const double fyz_p = 0.25 * (vc + Vc[kp]) * (Wl[kp] + Wu[kp]);
+        const double nyv = (fxy_ip - fxy_i) * ihx + (sq(0.5 * (vc + Vjp[k])) - sq(0.5 * (Vjm[k] + vc))) * ihy +
+                           (fyz_p - fyz_m) * ihz;
+        const double lapy = (Vip[k] - 2 * vc + Vim[k]) * ihx2 + (Vjp[k] - 2 * vc + Vjm[k]) * ihy2 +
+                            (Vc[kp] - 2 * vc + Vc[km]) * ihz2;
+        nyo[k] = nyv;
+        ryo[k] = combine(vc, lapy, nyv, npy[k], fy[k]);
+      });
+    }
+  }
+}
+
 void NavierStokes::step(const StaggeredVector& f) {
   const Grid& g = grid_;
-  advection(g, flow_.u, adv_);
-  if (!has_prev_) adv_prev_ = adv_;  // same size: copies without allocating
-  laplacian(g, flow_.u, g.wall_u_bottom(), g.wall_u_top(), lap_);
-  const double a = re_ / dt_;
-  // rhs = (Re/dt) u' + Lap u'/2 - Re (3/2 N^n - 1/2 N^{n-1}) + f, u' = u - (y, 0, 0).
-  auto build = [&](const RealArray& u, const RealArray& lap, const RealArray& n, const RealArray& np,
-                   const RealArray& force, RealArray& rhs, Location l, bool base) {
-    const int levels = g.levels(l);
-#pragma omp parallel for schedule(static) num_threads(stokes_.threads()) if (g.plane() * levels >= 32768)
-    for (int j = 0; j < levels; ++j) {
-      const double ub = base ? g.y(l, j) : 0.0;
-      const std::size_t o = g.index(j, 0, 0);
-      for (std::size_t q = o; q < o + g.plane(); ++q)
-        rhs[q] = a * (u[q] - ub) + 0.5 * lap[q] - re_ * (1.5 * n[q] - 0.5 * np[q]) + force[q];
-    }
-  };
-  build(flow_.u.x, lap_.x, adv_.x, adv_prev_.x, f.x, rhs_.x, Location::x_face, true);
-  build(flow_.u.y, lap_.y, adv_.y, adv_prev_.y, f.y, rhs_.y, Location::y_face, false);
-  build(flow_.u.z, lap_.z, adv_.z, adv_prev_.z, f.z, rhs_.z, Location::z_face, false);
+  build_rhs(f);
   stokes_.solve_perturbation(rhs_, flow_.u, flow_.p);
   for (int j = 0; j < g.ny; ++j) {
     const double y = g.y(Location::x_face, j);

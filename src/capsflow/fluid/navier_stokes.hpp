@@ -45,11 +45,13 @@ class NavierStokes {
   StokesSolver& stokes() { return stokes_; }
 
  private:
+  void build_rhs(const StaggeredVector& f);
+
   Grid grid_;
   double re_, dt_;
   StokesSolver stokes_;
   FlowField flow_;
-  StaggeredVector adv_, adv_prev_, lap_, rhs_;
+  StaggeredVector adv_, adv_prev_, rhs_;
   bool has_prev_ = false;
   double t_ = 0;
   long steps_ = 0;

@@ -9,7 +9,7 @@
 namespace capsflow::fluid {
 namespace {
 
-constexpr std::size_t kBlock = 128;  // modes per thread work item (fits the sweeps in L2)
+constexpr std::size_t kBlock = 64;  // modes per thread work item (keeps a block's sweeps in L2)
 
 // Entry (c, c2) of H_c = alpha + beta k2 - beta D_yy on the centre levels 0..n-1, with the wall
 // ghost u_{-1} = -u_0 (and u_n = -u_{n-1}) that puts u = 0 on the wall faces.
@@ -72,6 +72,12 @@ void StokesSolver::factorise() {
   for (int r = 0; r < n; ++r)
     for (std::size_t q = 0; q < modes_; ++q) diag[r * modes_ + q] = h_centre(r, r, n, c_.alpha + c_.beta * sym_.k2[q], b);
   h_centre_.factor(n, modes_, diag, std::vector<double>(n, -b));
+  h_diag_.resize(modes_);
+  inv_k2_.resize(modes_);
+  for (std::size_t q = 0; q < modes_; ++q) {
+    h_diag_[q] = c_.alpha + c_.beta * sym_.k2[q] + 2 * b;  // interior diagonal of H_c
+    inv_k2_[q] = q == 0 ? 0.0 : 1.0 / sym_.k2[q];
+  }
 
   // A = k2 H_f + D^T H_c D on interior faces j = 1..n-1 (row j-1); (D v)_c = (v_{c+1} - v_c)/hy, so
   // (D^T H_c D)_{j,l} = [H(j-1,l-1) - H(j-1,l) - H(j,l-1) + H(j,l)] / hy^2.
@@ -131,16 +137,22 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
     for (int j = 0; j <= n; ++j) fv[j * M] = 0.0;
   // 4. p_c = -(r_c + (H_c q)_c)/k2, q = D v at centres, ghosts q_{-1} = -q_0, q_n = -q_{n-1}.
   const std::size_t q0 = std::max<std::size_t>(m0, 1);  // the mean mode is done on its own
+  const double* ik2 = inv_k2_.data();
+  const double* hd = h_diag_.data();
   for (int c = 0; c < n; ++c) {
     const Complex *vl = fv + c * M, *vu = fv + (c + 1) * M;
+    // q below and above, with the ghost -q_c at the walls folded into the diagonal of H_c.
+    const Complex* vll = c > 0 ? fv + (c - 1) * M : nullptr;
+    const Complex* vuu = c + 1 < n ? fv + (c + 2) * M : nullptr;
+    const double wall = (c == 0 ? b : 0.0) + (c + 1 == n ? b : 0.0);
     Complex* p = fp + c * M;
+#pragma omp simd
     for (std::size_t q = q0; q < m1; ++q) {
-      const double a = c_.alpha + c_.beta * k2[q];
       const Complex qc = (vu[q] - vl[q]) * ihy;
-      const Complex qm = c > 0 ? (vl[q] - fv[(c - 1) * M + q]) * ihy : -qc;
-      const Complex qp = c + 1 < n ? (fv[(c + 2) * M + q] - vu[q]) * ihy : -qc;
-      const Complex hq = (a + 2 * b) * qc - b * (qm + qp);
-      p[q] = -(p[q] + hq) / k2[q];
+      const Complex qm = vll != nullptr ? (vl[q] - vll[q]) * ihy : Complex(0.0);
+      const Complex qp = vuu != nullptr ? (vuu[q] - vu[q]) * ihy : Complex(0.0);
+      const Complex hq = (hd[q] + wall) * qc - b * (qm + qp);
+      p[q] = -(p[q] + hq) * ik2[q];
     }
   }
   // 5. u, w from H_c u = f_x - gx p, H_c w = f_z - gz p.

@@ -75,6 +75,7 @@ class StokesSolver {
   SpectralArray su_, sv_, sw_, sp_;  // spectra [level][mode]
   BatchedTridiagonal h_centre_;      // H_c for all modes, Ny rows
   BatchedPentadiagonal a_face_;      // k2 H_f + D^T H_c D, Ny-1 rows
+  std::vector<double> h_diag_, inv_k2_;  // per mode: alpha + beta k2 + 2 beta/hy^2, 1/k2 (0 for the mean)
 };
 
 }  // namespace capsflow::fluid
