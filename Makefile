@@ -4,10 +4,11 @@
 #   make test-all       ... including `slow`
 #   make test-sanitize  unit tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make docs           regenerate docs/config-reference.md from the schema
+#   make bench          build and run the benchmarks (results: build/release/bench/fluid_bench.json)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 EXE  := build/release/apps/capsflow/capsflow
 
-.PHONY: deps build demo test test-all test-sanitize docs clean
+.PHONY: deps build demo test test-all test-sanitize docs bench clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -32,6 +33,11 @@ test-sanitize: deps
 
 docs: build
 	$(EXE) config explain --format markdown > docs/config-reference.md
+
+# Benchmarks (docs/performance.md): BENCH_ARGS=--benchmark_filter=... to run a subset.
+bench: build
+	build/release/bench/fluid_bench --benchmark_out=build/release/bench/fluid_bench.json \
+	    --benchmark_out_format=json $(BENCH_ARGS)
 
 clean:
 	rm -rf build

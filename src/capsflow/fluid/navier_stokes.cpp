@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/fluid/row_loop.hpp"
 
 namespace capsflow::fluid {
 namespace {
@@ -43,15 +44,7 @@ namespace {
 
 inline double sq(double a) { return a * a; }
 
-// Runs body(k, k-1, k+1) over one periodic row, the wrap-around points peeled off so the
-// middle loop has plain neighbours.
-template <class F>
-__attribute__((always_inline)) inline void periodic_row(int nz, F&& body) {
-  body(0, nz - 1, 1 % nz);
-#pragma omp simd
-  for (int k = 1; k < nz - 1; ++k) body(k, k - 1, k + 1);
-  if (nz > 1) body(nz - 1, nz - 2, 0);
-}
+using detail::periodic_row;
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/fluid/operators.hpp"
+#include "capsflow/fluid/row_loop.hpp"
 
 namespace capsflow::fluid {
 namespace {
@@ -13,6 +14,7 @@ namespace {
 inline int up(int i, int n) { return i + 1 == n ? 0 : i + 1; }
 inline int dn(int i, int n) { return i == 0 ? n - 1 : i - 1; }
 inline bool worth_threads(const Grid& g) { return g.plane() * static_cast<std::size_t>(g.ny) >= 32768; }
+using detail::periodic_row;
 
 }  // namespace
 
@@ -87,49 +89,71 @@ double preconditioner_viscosity(double mu_min, double mu_max) { return std::sqrt
 
 void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const StaggeredVector& vel, double ub,
                                double ut, StaggeredVector& out) {
-  const RealArray &U = vel.x, &V = vel.y, &W = vel.z;
+  // Stresses on the staggered points (tau_xx, tau_yy, tau_zz at centres, tau_xy, tau_xz, tau_yz on
+  // edges), differenced back to the faces; du/dy and dw/dy on a wall face through the ghost value,
+  // 2 (u_0 - u_wall)/hy. Row pointers and branch-free wall masks so each z-row vectorises.
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
-  auto id = [&](int j, int i, int k) { return g.index(j, i, k); };
-  // Normal stresses at centres: 2 mu du/dx, 2 mu dv/dy, 2 mu dw/dz.
-  auto txx = [&](int j, int i, int k) { return 2 * mu.centre[id(j, i, k)] * (U[id(j, up(i, nx), k)] - U[id(j, i, k)]) * ihx; };
-  auto tyy = [&](int j, int i, int k) { return 2 * mu.centre[id(j, i, k)] * (V[id(j + 1, i, k)] - V[id(j, i, k)]) * ihy; };
-  auto tzz = [&](int j, int i, int k) { return 2 * mu.centre[id(j, i, k)] * (W[id(j, i, up(k, nz))] - W[id(j, i, k)]) * ihz; };
-  // du/dy, dw/dy on y-face jj, with the wall ghost u_{-1} = 2 u_wall - u_0 (so 2 (u_0 - u_wall)/hy).
-  auto dy_centred = [&](const RealArray& F, int jj, int i, int k, double fb, double ft) {
-    if (jj == 0) return 2 * (F[id(0, i, k)] - fb) * ihy;
-    if (jj == ny) return 2 * (ft - F[id(ny - 1, i, k)]) * ihy;
-    return (F[id(jj, i, k)] - F[id(jj - 1, i, k)]) * ihy;
-  };
-  // Shear stresses on the edges.
-  auto txy = [&](int jj, int i, int k) {  // x-face i, y-face jj
-    return mu.xy[id(jj, i, k)] * (dy_centred(U, jj, i, k, ub, ut) + (V[id(jj, i, k)] - V[id(jj, dn(i, nx), k)]) * ihx);
-  };
-  auto txz = [&](int j, int i, int kk) {  // x-face i, z-face kk
-    return mu.xz[id(j, i, kk)] * ((U[id(j, i, kk)] - U[id(j, i, dn(kk, nz))]) * ihz +
-                                  (W[id(j, i, kk)] - W[id(j, dn(i, nx), kk)]) * ihx);
-  };
-  auto tyz = [&](int jj, int i, int kk) {  // y-face jj, z-face kk
-    return mu.yz[id(jj, i, kk)] * ((V[id(jj, i, kk)] - V[id(jj, i, dn(kk, nz))]) * ihz + dy_centred(W, jj, i, kk, 0.0, 0.0));
-  };
+  const double *U = vel.x.data(), *V = vel.y.data(), *W = vel.z.data();
+  const double *Mc = mu.centre.data(), *Mxy = mu.xy.data(), *Mxz = mu.xz.data(), *Myz = mu.yz.data();
+  auto row = [&](const double* base, int j, int i) { return base + g.index(j, i, 0); };
 #pragma omp parallel for schedule(static) if (worth_threads(g))
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      for (int k = 0; k < nz; ++k) {
-        const std::size_t c = id(j, i, k);
-        if (j < ny) {
-          out.x[c] = (txx(j, i, k) - txx(j, dn(i, nx), k)) * ihx + (txy(j + 1, i, k) - txy(j, i, k)) * ihy +
-                     (txz(j, i, up(k, nz)) - txz(j, i, k)) * ihz;
-          out.z[c] = (txz(j, up(i, nx), k) - txz(j, i, k)) * ihx + (tyz(j + 1, i, k) - tyz(j, i, k)) * ihy +
-                     (tzz(j, i, k) - tzz(j, i, dn(k, nz))) * ihz;
-        }
-        if (j == 0 || j == ny) {
-          out.y[c] = 0.0;
-          continue;
-        }
-        out.y[c] = (txy(j, up(i, nx), k) - txy(j, i, k)) * ihx + (tyy(j, i, k) - tyy(j - 1, i, k)) * ihy +
-                   (tyz(j, i, up(k, nz)) - tyz(j, i, k)) * ihz;
+  for (int j = 0; j <= ny; ++j) {
+    const bool bot = j == 0, top = j + 1 >= ny;
+    const double nb = bot ? 0.0 : 1.0, nt = top ? 0.0 : 1.0;
+    for (int i = 0; i < nx; ++i) {
+      const int ip = up(i, nx), im = dn(i, nx);
+      const std::size_t o = g.index(j, i, 0);
+      if (j < ny) {
+        const double *Uc = row(U, j, i), *Uip = row(U, j, ip), *Uim = row(U, j, im);
+        const double *Ujm = bot ? Uc : row(U, j - 1, i), *Ujp = top ? Uc : row(U, j + 1, i);
+        const double *Vj = row(V, j, i), *Vjim = row(V, j, im), *Vjp = row(V, j + 1, i), *Vjpim = row(V, j + 1, im);
+        const double *Wc = row(W, j, i), *Wim = row(W, j, im), *Wip = row(W, j, ip);
+        const double *Wjm = bot ? Wc : row(W, j - 1, i), *Wjp = top ? Wc : row(W, j + 1, i);
+        const double *Mcc = row(Mc, j, i), *Mcim = row(Mc, j, im), *Mxyb = row(Mxy, j, i), *Mxyt = row(Mxy, j + 1, i);
+        const double *Mxzc = row(Mxz, j, i), *Mxzip = row(Mxz, j, ip), *Myzb = row(Myz, j, i), *Myzt = row(Myz, j + 1, i);
+        double *ox = out.x.data() + o, *oz = out.z.data() + o;
+        periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
+          const double uc = Uc[k], wc = Wc[k];
+          const double txx_c = 2 * Mcc[k] * (Uip[k] - uc) * ihx, txx_m = 2 * Mcim[k] * (uc - Uim[k]) * ihx;
+          const double dyu_t = (nt * (Ujp[k] - uc) + (1 - nt) * 2 * (ut - uc)) * ihy;
+          const double dyu_b = (nb * (uc - Ujm[k]) + (1 - nb) * 2 * (uc - ub)) * ihy;
+          const double txy_t = Mxyt[k] * (dyu_t + (Vjp[k] - Vjpim[k]) * ihx);
+          const double txy_b = Mxyb[k] * (dyu_b + (Vj[k] - Vjim[k]) * ihx);
+          const double txz_p = Mxzc[kp] * ((Uc[kp] - uc) * ihz + (Wc[kp] - Wim[kp]) * ihx);
+          const double txz_k = Mxzc[k] * ((uc - Uc[km]) * ihz + (wc - Wim[k]) * ihx);
+          ox[k] = (txx_c - txx_m) * ihx + (txy_t - txy_b) * ihy + (txz_p - txz_k) * ihz;
+          const double txz_ip = Mxzip[k] * ((Uip[k] - Uip[km]) * ihz + (Wip[k] - wc) * ihx);
+          const double dyw_t = (nt * (Wjp[k] - wc) - (1 - nt) * 2 * wc) * ihy;
+          const double dyw_b = (nb * (wc - Wjm[k]) + (1 - nb) * 2 * wc) * ihy;
+          const double tyz_t = Myzt[k] * ((Vjp[k] - Vjp[km]) * ihz + dyw_t);
+          const double tyz_b = Myzb[k] * ((Vj[k] - Vj[km]) * ihz + dyw_b);
+          const double tzz_c = 2 * Mcc[k] * (Wc[kp] - wc) * ihz, tzz_m = 2 * Mcc[km] * (wc - Wc[km]) * ihz;
+          oz[k] = (txz_ip - txz_k) * ihx + (tyz_t - tyz_b) * ihy + (tzz_c - tzz_m) * ihz;
+        });
       }
+      double* oy = out.y.data() + o;
+      if (j == 0 || j == ny) {
+        for (int k = 0; k < nz; ++k) oy[k] = 0.0;
+        continue;
+      }
+      const double *Vc = row(V, j, i), *Vip = row(V, j, ip), *Vim = row(V, j, im), *Vjm = row(V, j - 1, i),
+                   *Vjp = row(V, j + 1, i);
+      const double *Uu = row(U, j, i), *Ul = row(U, j - 1, i), *Uup = row(U, j, ip), *Ulp = row(U, j - 1, ip);
+      const double *Wu = row(W, j, i), *Wl = row(W, j - 1, i);
+      const double *Mxyc = row(Mxy, j, i), *Mxyip = row(Mxy, j, ip), *Mcu = row(Mc, j, i), *Mcl = row(Mc, j - 1, i);
+      const double* Myzc = row(Myz, j, i);
+      periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
+        const double vc = Vc[k];
+        const double txy_ip = Mxyip[k] * ((Uup[k] - Ulp[k]) * ihy + (Vip[k] - vc) * ihx);
+        const double txy_i = Mxyc[k] * ((Uu[k] - Ul[k]) * ihy + (vc - Vim[k]) * ihx);
+        const double tyy_u = 2 * Mcu[k] * (Vjp[k] - vc) * ihy, tyy_l = 2 * Mcl[k] * (vc - Vjm[k]) * ihy;
+        const double tyz_p = Myzc[kp] * ((Vc[kp] - vc) * ihz + (Wu[kp] - Wl[kp]) * ihy);
+        const double tyz_k = Myzc[k] * ((vc - Vc[km]) * ihz + (Wu[k] - Wl[k]) * ihy);
+        oy[k] = (txy_ip - txy_i) * ihx + (tyy_u - tyy_l) * ihy + (tyz_p - tyz_k) * ihz;
+      });
+    }
+  }
 }
 
 VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha, double beta, double mu0,
@@ -143,8 +167,8 @@ VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha,
       s0_(grid, {alpha, beta * mu0}, threads, planning),
       x_(grid),
       k_(grid),
-      lap_(grid),
       b0_(grid),
+      dmu_(grid),
       p_(grid.size(Location::centre)),
       partials_(3 * grid.ny + 1) {
   if (!(mu0 > 0)) throw ConfigError("preconditioner viscosity mu0 must be positive");
@@ -201,21 +225,32 @@ void VariableViscositySolver::scale(double a, StaggeredVector& x) const {
   }
 }
 
-void VariableViscositySolver::apply(const ViscosityField& mu, const StaggeredVector& x, StaggeredVector& y) {
-  // K x = beta [V_mu(x) - mu0 Lap_h x] (homogeneous walls), then y = x - S0(K x).
-  viscous_stress_divergence(grid_, mu, x, 0.0, 0.0, k_);
-  laplacian(grid_, x, 0.0, 0.0, lap_);
-  axpy(-mu0_, lap_, k_);
+void VariableViscositySolver::coupling(const StaggeredVector& x) {
+  // K x = beta [V_mu(x) - mu0 Lap_h x] = beta V_{mu - mu0}(x) + beta mu0 Grad(Div x): the gradient
+  // term is round-off for divergence-free x and is absorbed by the pressure of S0 anyway, so one
+  // stencil with mu - mu0 gives the same S0(K x).
+  viscous_stress_divergence(grid_, dmu_, x, 0.0, 0.0, k_);
   scale(beta_, k_);
+}
+
+void VariableViscositySolver::apply(const StaggeredVector& x, StaggeredVector& y) {
+  coupling(x);
   s0_.solve_perturbation(k_, y, p_);
-  scale(-1.0, y);
-  axpy(1.0, x, y);
+  for (auto [px, py] : {std::pair{&x.x, &y.x}, {&x.y, &y.y}, {&x.z, &y.z}}) {  // y = x - S0(K x)
+    const std::size_t n = px->size();
+    const double* xs = px->data();
+    double* ys = py->data();
+#pragma omp parallel for simd schedule(static) num_threads(threads_) if (n >= 32768)
+    for (std::size_t q = 0; q < n; ++q) ys[q] = xs[q] - ys[q];
+  }
 }
 
 KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const StaggeredVector& f, FlowField& out) {
   const Grid& g = grid_;
   const int m = opt_.restart;
   // b0 = f + beta V_mu(U): the base shear is not a solution when mu varies.
+  for (auto [d, src] : {std::pair{&dmu_.centre, &mu.centre}, {&dmu_.xy, &mu.xy}, {&dmu_.xz, &mu.xz}, {&dmu_.yz, &mu.yz}})
+    for (std::size_t q = 0; q < d->size(); ++q) (*d)[q] = (*src)[q] - mu0_;
   set_shear(g, out);
   viscous_stress_divergence(g, mu, out.u, g.wall_u_bottom(), g.wall_u_top(), b0_);
   scale(beta_, b0_);
@@ -230,10 +265,7 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
     if (rep.iterations == 0) {
       s0_.solve_perturbation(b0_, v_[0], p_);
     } else {
-      viscous_stress_divergence(g, mu, x_, 0.0, 0.0, k_);
-      laplacian(g, x_, 0.0, 0.0, lap_);
-      axpy(-mu0_, lap_, k_);
-      scale(beta_, k_);
+      coupling(x_);
       axpy(1.0, b0_, k_);
       s0_.solve_perturbation(k_, v_[0], p_);
       axpy(-1.0, x_, v_[0]);
@@ -252,7 +284,7 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
     g_[0] = rnorm;
     int k = 0;
     for (int j = 0; j < m && rep.iterations < opt_.max_iterations; ++j) {
-      apply(mu, v_[j], v_[j + 1]);
+      apply(v_[j], v_[j + 1]);
       ++rep.iterations;
       for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
         H(i, j) = dot(v_[j + 1], v_[i]);
@@ -283,10 +315,7 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
     for (int i = 0; i < k; ++i) axpy(y_[i], v_[i], x_);
   }
   // Final consistent pair: u' = S0(b0 + K x), with its pressure.
-  viscous_stress_divergence(g, mu, x_, 0.0, 0.0, k_);
-  laplacian(g, x_, 0.0, 0.0, lap_);
-  axpy(-mu0_, lap_, k_);
-  scale(beta_, k_);
+  coupling(x_);
   axpy(1.0, b0_, k_);
   s0_.solve_perturbation(k_, out.u, out.p);
   for (int j = 0; j < g.ny; ++j) {

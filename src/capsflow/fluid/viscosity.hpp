@@ -12,11 +12,11 @@
 //
 // Solve: alpha u' - beta Div[mu (Grad u + Grad u^T)] + Grad p = f, Div u = 0, u = u' + (y,0,0) with
 // the walls moving. With the constant-viscosity solver S0 (alpha, beta mu0) this is the fixed point
-//   u' = S0(f + beta V_mu(U) + K u'),   K u' = beta [V_mu(u') - mu0 Lap_h u']
+//   u' = S0(f + beta V_mu(U) + K u'),   K u' = beta [V_mu(u') - mu0 Lap_h u'] = beta V_{mu-mu0}(u')
 // (for discretely divergence-free u', Div[mu0 (Grad u' + Grad u'^T)] = mu0 Lap_h u' exactly), solved as
 // (I - S0 K) u' = S0(f + beta V_mu(U)) by restarted GMRES. Every Krylov vector is an S0 output, so
 // the iterate is divergence-free to round-off; the final u', p come from one more S0 solve.
-// All storage (restart + 5 vector fields, 4 mu arrays) is allocated in the constructor.
+// All storage (restart + 4 vector fields, 4 arrays of mu - mu0) is allocated in the constructor.
 #include <functional>
 #include <vector>
 
@@ -43,7 +43,7 @@ void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const St
 struct KrylovOptions {
   double tolerance = 1e-10;   // on the preconditioned residual, relative to |S0 (f + beta V_mu(U))|
   int max_iterations = 200;   // total GMRES iterations (each one constant-viscosity solve)
-  int restart = 30;           // Krylov vectors kept (memory: restart + 5 vector fields)
+  int restart = 30;           // Krylov vectors kept (memory: restart + 4 vector fields)
 };
 
 // A good preconditioner viscosity for mu in [mu_min, mu_max]: their geometric mean (docs/fluid.md).
@@ -68,7 +68,8 @@ class VariableViscositySolver {
   StokesSolver& preconditioner() { return s0_; }
 
  private:
-  void apply(const ViscosityField& mu, const StaggeredVector& x, StaggeredVector& y);  // y = (I - S0 K) x
+  void coupling(const StaggeredVector& x);                    // k_ = K x
+  void apply(const StaggeredVector& x, StaggeredVector& y);  // y = (I - S0 K) x
   double dot(const StaggeredVector& a, const StaggeredVector& b) const;
   void axpy(double a, const StaggeredVector& x, StaggeredVector& y) const;  // y += a x
   void scale(double a, StaggeredVector& x) const;
@@ -79,7 +80,8 @@ class VariableViscositySolver {
   int threads_;
   StokesSolver s0_;
   std::vector<StaggeredVector> v_;  // Krylov basis, restart + 1
-  StaggeredVector x_, k_, lap_, b0_;
+  StaggeredVector x_, k_, b0_;
+  ViscosityField dmu_;  // mu - mu0
   RealArray p_;
   mutable std::vector<double> partials_;  // per-level dot-product sums
   std::vector<double> h_, cs_, sn_, g_, y_;  // Hessenberg (column-major, restart+1 rows), rotations
