@@ -2,7 +2,8 @@
 // all components, refined in h and dt together and in dt alone), wrong base-shear advection terms or
 // wall handling (pure shear must stay exact; the impulsively started walls must follow the series
 // solution; a single decaying Fourier mode its exact decay), a steady state that is not the
-// Poiseuille profile, divergence above round-off, and restart state that is incomplete (a resumed
+// Poiseuille profile, a variable-viscosity step that disagrees with the constant one for mu = 1
+// or does not relax to the layered shear solution, divergence above round-off, and restart state that is incomplete (a resumed
 // run must be bitwise identical to an uninterrupted one).
 #include "capsflow/fluid/navier_stokes.hpp"
 
@@ -213,6 +214,54 @@ TEST(NavierStokes, ResumedRunIsBitwiseIdenticalToAnUninterruptedOne) {
   EXPECT_EQ(a.flow().u.z, c.flow().u.z);
   EXPECT_EQ(a.flow().p, c.flow().p);
   EXPECT_EQ(c.steps(), 6);
+}
+
+// The variable-viscosity step with mu = 1 everywhere must agree with the constant-viscosity step.
+TEST(NavierStokes, VariableViscosityStepWithUnitViscosityMatchesTheConstantStep) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 2.0};
+  const Grid g(12, 10, 8, ms.lx, ms.ly, ms.lz);
+  const double re = 4.0, dt = 0.05;
+  NavierStokes a(g, re, dt, 1, Planning::estimate), b(g, re, dt, 1, Planning::estimate);
+  b.enable_variable_viscosity(1.0, {1e-12, 50, 10});
+  a.flow() = ms.exact(g, 0.0);
+  b.flow() = ms.exact(g, 0.0);
+  const ViscosityField one(g);
+  for (int n = 0; n < 4; ++n) {
+    const StaggeredVector f = ms.force(g, a.time() + dt / 2, 0.0, 1.0, re);
+    a.step(f);
+    const KrylovReport rep = b.step(f, one);
+    EXPECT_LE(rep.iterations, 1);
+  }
+  EXPECT_LT(test::velocity_error(a.flow().u, b.flow().u), 1e-11);
+  EXPECT_LT(test::pressure_error(a.flow().p, b.flow().p), 1e-10);
+}
+
+// Layered viscosity (1 below y_c, lambda above): the flow started as uniform shear relaxes to the
+// exact piecewise-linear profile of constant shear stress.
+TEST(NavierStokes, LayeredViscosityRelaxesToThePiecewiseLinearShear) {
+  const Grid g(4, 16, 4, 1.0, 2.0, 1.0);
+  const int jc = 10;
+  const double yc = g.y(Location::centre, jc), lambda = 0.5;
+  const auto mu = ViscosityField::from_function(g, [&](double, double y, double) { return y > yc ? lambda : 1.0; });
+  NavierStokes ns(g, 1.0, 0.1, 1, Planning::estimate);
+  ns.enable_variable_viscosity(preconditioner_viscosity(mu.min(), mu.max()), {1e-12, 100, 20});
+  const StaggeredVector f(g);
+  for (int n = 0; n < 400; ++n) ns.step(f, mu);  // t = 40, slowest decay time ~ Re Ly^2/(pi^2 lambda) = 0.8
+  const double tau = 2.0 / ((yc + 1) + (1 - yc) / lambda);
+  double err = 0;
+  for (int j = 0; j < g.ny; ++j) {
+    const double y = g.y(Location::x_face, j);
+    const double ex = y <= yc ? -1 + tau * (y + 1) : 1 - tau / lambda * (1 - y);
+    err = std::max(err, std::abs(ns.flow().u.x[g.index(j, 1, 1)] - ex));
+  }
+  EXPECT_LT(err, 1e-10);
+  EXPECT_LT(max_abs_divergence(g, ns.flow().u), 1e-12);
+}
+
+TEST(NavierStokes, VariableViscosityStepNeedsToBeEnabled) {
+  const Grid g(4, 4, 4, 1.0, 1.0, 1.0);
+  NavierStokes ns(g, 1.0, 0.1, 1, Planning::estimate);
+  EXPECT_THROW(ns.step(StaggeredVector(g), ViscosityField(g)), UnsupportedError);
 }
 
 TEST(NavierStokes, RejectsNonPositiveReynoldsOrTimeStep) {

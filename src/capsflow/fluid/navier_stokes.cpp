@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/fluid/operators.hpp"
 #include "capsflow/fluid/row_loop.hpp"
 
 namespace capsflow::fluid {
@@ -152,6 +153,32 @@ void NavierStokes::step(const StaggeredVector& f) {
     double* u = flow_.u.x.data() + g.index(j, 0, 0);
     for (std::size_t q = 0; q < g.plane(); ++q) u[q] += y;
   }
+  finish_step();
+}
+
+void NavierStokes::enable_variable_viscosity(double mu0, KrylovOptions options) {
+  variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, 0.5, mu0, options, stokes_.threads(),
+                                                        Planning::estimate);
+  scratch_ = StaggeredVector(grid_);
+}
+
+KrylovReport NavierStokes::step(const StaggeredVector& f, const ViscosityField& mu) {
+  if (!variable_) throw UnsupportedError("NavierStokes: call enable_variable_viscosity before a variable-viscosity step");
+  const Grid& g = grid_;
+  build_rhs(f);
+  // The explicit Crank-Nicolson half: replace Lap u^n/2 by Div[mu (Grad u^n + Grad u^n^T)]/2.
+  laplacian(g, flow_.u, g.wall_u_bottom(), g.wall_u_top(), scratch_);
+  for (auto [r, l] : {std::pair{&rhs_.x, &scratch_.x}, {&rhs_.y, &scratch_.y}, {&rhs_.z, &scratch_.z}})
+    for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] -= 0.5 * (*l)[q];
+  viscous_stress_divergence(g, mu, flow_.u, g.wall_u_bottom(), g.wall_u_top(), scratch_);
+  for (auto [r, l] : {std::pair{&rhs_.x, &scratch_.x}, {&rhs_.y, &scratch_.y}, {&rhs_.z, &scratch_.z}})
+    for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] += 0.5 * (*l)[q];
+  const KrylovReport rep = variable_->solve(mu, rhs_, flow_);
+  finish_step();
+  return rep;
+}
+
+void NavierStokes::finish_step() {
   std::swap(adv_prev_, adv_);  // N^n becomes N^{n-1}; swapping vectors moves no data
   has_prev_ = true;
   t_ += dt_;

@@ -11,10 +11,15 @@
 // projection boundary error at all; the pressure returned is p^{n+1/2}, and no previous pressure is
 // needed to continue. Everything is allocated in the constructor; step() allocates nothing.
 //
+// With variable viscosity the same step is solved by preconditioned GMRES (viscosity.hpp).
+//
 // Restart state (bit-for-bit): flow().u (velocity at time()), previous_advection() (N^{n-1}, valid
 // when has_previous_advection()), time(), steps(), dt. flow().p is output, not state.
+#include <memory>
+
 #include "capsflow/fluid/grid.hpp"
 #include "capsflow/fluid/stokes.hpp"
+#include "capsflow/fluid/viscosity.hpp"
 
 namespace capsflow::fluid {
 
@@ -25,6 +30,14 @@ class NavierStokes {
 
   // One step with the body force f (force per volume) evaluated at time() + dt/2.
   void step(const StaggeredVector& f);
+
+  // Variable viscosity (inner fluid of viscosity ratio lambda): call once at setup; allocates the
+  // Krylov solver of viscosity.hpp with alpha = Re/dt, beta = 1/2 and preconditioner viscosity mu0.
+  void enable_variable_viscosity(double mu0, KrylovOptions options);
+  // One step with viscous term Div[mu (Grad u + Grad u^T)], Crank-Nicolson with the same mu (the
+  // caller's mu at time() + dt/2) in both halves. Throws UnsupportedError if not enabled,
+  // NumericalError if GMRES does not converge.
+  KrylovReport step(const StaggeredVector& f, const ViscosityField& mu);
 
   // Initial conditions (also reset time, step count and advection history).
   void set_shear();  // u = (y, 0, 0)
@@ -46,12 +59,15 @@ class NavierStokes {
 
  private:
   void build_rhs(const StaggeredVector& f);
+  void finish_step();
 
   Grid grid_;
   double re_, dt_;
   StokesSolver stokes_;
   FlowField flow_;
   StaggeredVector adv_, adv_prev_, rhs_;
+  std::unique_ptr<VariableViscositySolver> variable_;
+  StaggeredVector scratch_;  // allocated with variable_
   bool has_prev_ = false;
   double t_ = 0;
   long steps_ = 0;
