@@ -134,6 +134,67 @@ struct Manufactured {
   }
 };
 
+// mu = 1 + (lambda - 1) I, I = (1 + cos ax)(1 + cos cz) cos^2(pi eta/2) / 4: smooth, periodic, 1 at the walls.
+struct SmoothViscosity {
+  double lx, ly, lz, lambda;
+  double I(double x, double y, double z, std::array<double, 3>* grad) const {
+    const double a = 2 * std::numbers::pi / lx, c = 2 * std::numbers::pi / lz, e = 2 * y / ly;
+    const double X = 1 + std::cos(a * x), Z = 1 + std::cos(c * z), C = std::cos(std::numbers::pi * e / 2);
+    if (grad != nullptr)
+      *grad = {-a * std::sin(a * x) * Z * C * C / 4,
+               X * Z * 2 * C * (-std::sin(std::numbers::pi * e / 2)) * (std::numbers::pi / ly) / 4,
+               X * (-c * std::sin(c * z)) * C * C / 4};
+    return X * Z * C * C / 4;
+  }
+  double mu(double x, double y, double z) const { return 1 + (lambda - 1) * I(x, y, z, nullptr); }
+};
+
+// Force for rho (du/dt + (u.grad)u) - Div[mu (Grad u + Grad u^T)] + Grad p of the manufactured total
+// flow with the smooth viscosity, split by time factor: f = f0 + T f1 + T' f2 + T^2 f3 (f0: the base
+// shear's stress where mu varies).
+struct VariableForcing {
+  Grid grid;
+  double omega;
+  StaggeredVector f0, f1, f2, f3;
+  VariableForcing(const Manufactured& ms, const SmoothViscosity& sv, const Grid& gr, double rho)
+      : grid(gr), omega(ms.omega), f0(gr), f1(gr), f2(gr), f3(gr) {
+    auto fill = [&](Location l, int comp, RealArray& o0, RealArray& o1, RealArray& o2, RealArray& o3) {
+      for (int j = 0; j < gr.levels(l); ++j)
+        for (int i = 0; i < gr.nx; ++i)
+          for (int k = 0; k < gr.nz; ++k) {
+            const double x = gr.x(l, i), y = gr.y(l, j), z = gr.z(l, k);
+            const Manufactured::Point q = ms.at(x, y, z, 0.0);
+            std::array<double, 3> gi;
+            const double mu = 1 + (sv.lambda - 1) * sv.I(x, y, z, &gi);
+            double lin = -mu * q.lap[comp] + q.gradp[comp], quad = 0;
+            for (int m = 0; m < 3; ++m) lin -= (sv.lambda - 1) * gi[m] * (q.du[comp][m] + q.du[m][comp]);
+            const double base = comp == 0 ? -(sv.lambda - 1) * gi[1] : (comp == 1 ? -(sv.lambda - 1) * gi[0] : 0.0);
+            if (rho > 0) {
+              lin += rho * (y * q.du[comp][0] + (comp == 0 ? q.u[1] : 0.0));
+              for (int m = 0; m < 3; ++m) quad += rho * q.u[m] * q.du[comp][m];
+            }
+            const std::size_t at = gr.index(j, i, k);
+            o0[at] = base;
+            o1[at] = lin;
+            o2[at] = rho * q.u[comp];
+            o3[at] = quad;
+          }
+    };
+    fill(Location::x_face, 0, f0.x, f1.x, f2.x, f3.x);
+    fill(Location::y_face, 1, f0.y, f1.y, f2.y, f3.y);
+    fill(Location::z_face, 2, f0.z, f1.z, f2.z, f3.z);
+  }
+  void at(double t, StaggeredVector& f) const {
+    const double T = std::cos(omega * t), Tt = -omega * std::sin(omega * t);
+    auto comb = [&](const RealArray& a0, const RealArray& a, const RealArray& b, const RealArray& c, RealArray& o) {
+      for (std::size_t i = 0; i < o.size(); ++i) o[i] = a0[i] + T * a[i] + Tt * b[i] + T * T * c[i];
+    };
+    comb(f0.x, f1.x, f2.x, f3.x, f.x);
+    comb(f0.y, f1.y, f2.y, f3.y, f.y);
+    comb(f0.z, f1.z, f2.z, f3.z, f.z);
+  }
+};
+
 inline double max_abs_diff(const RealArray& a, const RealArray& b) {
   double m = 0;
   for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));

@@ -258,6 +258,43 @@ TEST(NavierStokes, LayeredViscosityRelaxesToThePiecewiseLinearShear) {
   EXPECT_LT(max_abs_divergence(g, ns.flow().u), 1e-12);
 }
 
+// Manufactured flow with advection and a smooth mu(x, y, z) (lambda = 3), refined in h and dt together.
+TEST(NavierStokes, VariableViscosityManufacturedSolutionConvergesAtSecondOrder) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 2.0};
+  const test::SmoothViscosity sv{ms.lx, ms.ly, ms.lz, 3.0};
+  const double re = 4.0, tend = 0.4;
+  double prev = 0;
+  for (int r : {1, 2}) {
+    const Grid g(12 * r, 16 * r, 10 * r, ms.lx, ms.ly, ms.lz);
+    const double dt = 0.04 / r;
+    const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
+    NavierStokes ns(g, re, dt, 1, Planning::estimate);
+    ns.enable_variable_viscosity(preconditioner_viscosity(mu.min(), mu.max()), {1e-11, 200, 20});
+    ns.flow() = ms.exact(g, 0.0);
+    const test::VariableForcing forcing(ms, sv, g, re);
+    StaggeredVector f(g);
+    int its = 0;
+    double div = 0;
+    const int nsteps = static_cast<int>(std::lround(tend / dt));
+    for (int n = 0; n < nsteps; ++n) {
+      forcing.at(ns.time() + dt / 2, f);
+      its = std::max(its, ns.step(f, mu).iterations);
+      div = std::max(div, max_abs_divergence(g, ns.flow().u));
+    }
+    const double err = test::velocity_error(ns.flow().u, ms.exact(g, tend).u);
+    if (prev > 0) {
+      std::printf("NS variable-mu MMS %dx%dx%d dt=%.3f: |e_u| %.3e (order %.2f), <= %d GMRES iterations/step\n", g.nx,
+                  g.ny, g.nz, dt, err, std::log2(prev / err), its);
+      EXPECT_GE(std::log2(prev / err), 1.8);
+    } else {
+      std::printf("NS variable-mu MMS %dx%dx%d dt=%.3f: |e_u| %.3e, <= %d GMRES iterations/step\n", g.nx, g.ny, g.nz,
+                  dt, err, its);
+    }
+    EXPECT_LT(div, 1e-11);
+    prev = err;
+  }
+}
+
 TEST(NavierStokes, VariableViscosityStepNeedsToBeEnabled) {
   const Grid g(4, 4, 4, 1.0, 1.0, 1.0);
   NavierStokes ns(g, 1.0, 0.1, 1, Planning::estimate);

@@ -20,44 +20,14 @@ using namespace capsflow;
 using namespace capsflow::fluid;
 using test::max_abs;
 
-namespace {
+using test::SmoothViscosity;
 
-// mu = 1 + (lambda - 1) I, I = (1 + cos ax)(1 + cos cz) cos^2(pi eta/2) / 4: smooth, periodic, 1 at the walls.
-struct SmoothViscosity {
-  double lx, ly, lz, lambda;
-  double I(double x, double y, double z, std::array<double, 3>* grad) const {
-    const double a = 2 * std::numbers::pi / lx, c = 2 * std::numbers::pi / lz, e = 2 * y / ly;
-    const double X = 1 + std::cos(a * x), Z = 1 + std::cos(c * z), C = std::cos(std::numbers::pi * e / 2);
-    if (grad != nullptr)
-      *grad = {-a * std::sin(a * x) * Z * C * C / 4,
-               X * Z * 2 * C * (-std::sin(std::numbers::pi * e / 2)) * (std::numbers::pi / ly) / 4,
-               X * (-c * std::sin(c * z)) * C * C / 4};
-    return X * Z * C * C / 4;
-  }
-  double mu(double x, double y, double z) const { return 1 + (lambda - 1) * I(x, y, z, nullptr); }
-};
+namespace {
 
 // f = -Div[mu (Grad u + Grad u^T)] + Grad p for the manufactured total flow (steady Stokes).
 StaggeredVector variable_force(const test::Manufactured& ms, const SmoothViscosity& sv, const Grid& g) {
   StaggeredVector f(g);
-  auto fill = [&](Location l, RealArray& out, int comp) {
-    for (int j = 0; j < g.levels(l); ++j)
-      for (int i = 0; i < g.nx; ++i)
-        for (int k = 0; k < g.nz; ++k) {
-          const double x = g.x(l, i), y = g.y(l, j), z = g.z(l, k);
-          const auto q = ms.at(x, y, z, 0.0);
-          std::array<double, 3> gi;
-          const double mu = 1 + (sv.lambda - 1) * sv.I(x, y, z, &gi);
-          auto du = q.du;
-          du[0][1] += 1.0;  // base shear
-          double v = -mu * q.lap[comp] + q.gradp[comp];
-          for (int m = 0; m < 3; ++m) v -= (sv.lambda - 1) * gi[m] * (du[comp][m] + du[m][comp]);
-          out[g.index(j, i, k)] = v;
-        }
-  };
-  fill(Location::x_face, f.x, 0);
-  fill(Location::y_face, f.y, 1);
-  fill(Location::z_face, f.z, 2);
+  test::VariableForcing(ms, sv, g, 0.0).at(0.0, f);
   return f;
 }
 
