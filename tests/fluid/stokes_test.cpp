@@ -58,6 +58,7 @@ double momentum_residual(const Grid& g, StokesCoefficients c, const StaggeredVec
 // (shift by one cell = e^{+-i theta}), unknowns [u_0..u_{n-1}, w_0..w_{n-1}, v_1..v_{n-1}, p_0..p_{n-1}].
 TEST(StokesSolver, EachModeMatchesADenseSolveOfTheDiscreteEquations) {
   const Grid g(12, 10, 8, 3.0, 2.0, 1.5);
+  double worst = 0;
   for (StokesCoefficients c : {StokesCoefficients{0.0, 1.0}, StokesCoefficients{0.7, 0.3}}) {
     StokesSolver s(g, c, 1, Planning::estimate);
     const StaggeredVector f = random_force(g, 7);
@@ -123,12 +124,14 @@ TEST(StokesSolver, EachModeMatchesADenseSolveOfTheDiscreteEquations) {
         if (cc >= 1) err = std::max(err, std::abs(x(V0 + cc) - Uy[cc * M + q]));
       }
       EXPECT_LT(err, 1e-12 * scale) << "alpha " << c.alpha << " mode (" << ix << "," << kz << ") err " << err;
+      worst = std::max(worst, err / scale);
     }
   }
+  std::printf("banded vs dense per-mode solve: max relative difference %.1e\n", worst);
 }
 
 TEST(StokesSolver, DiscreteMomentumAndContinuityHoldToRoundOff) {
-  const Grid g(24, 18, 20, 4.0, 2.0, 3.0);
+  for (const Grid& g : {Grid(24, 18, 20, 4.0, 2.0, 3.0), Grid(15, 9, 7, 3.0, 1.0, 2.0), Grid(6, 2, 5, 1.0, 1.0, 1.0)})
   for (StokesCoefficients c : {StokesCoefficients{0.0, 1.0}, StokesCoefficients{50.0, 0.5}}) {
     StokesSolver s(g, c, 2, Planning::estimate);
     const StaggeredVector f = random_force(g, 11);
@@ -138,8 +141,8 @@ TEST(StokesSolver, DiscreteMomentumAndContinuityHoldToRoundOff) {
     const double res = momentum_residual(g, c, u, p, f, 0.0, 0.0);
     const double div = max_abs_divergence(g, u);
     const double umax = std::max({max_abs(u.x), max_abs(u.y), max_abs(u.z)});
-    std::printf("alpha %g: momentum residual %.2e (max|f| 1), max|div| %.2e (max|u|/h %.2e)\n", c.alpha, res, div,
-                umax / g.hz);
+    std::printf("%dx%dx%d alpha %g: momentum residual %.2e (max|f| 1), max|div| %.2e (max|u|/h %.2e)\n", g.nx, g.ny,
+                g.nz, c.alpha, res, div, umax / g.hz);
     EXPECT_LT(res, 1e-11);
     EXPECT_LT(div, 1e-13 * umax / g.hz);
     EXPECT_GT(umax, 1e-3);  // a non-trivial answer
