@@ -7,3 +7,4 @@ capsflow_test(test_fluid_diagnostics LABEL unit SOURCES diagnostics_test.cpp LIB
 capsflow_test(test_fluid_grid LABEL unit SOURCES grid_test.cpp LIBS capsflow_fluid)
 capsflow_test(test_fluid_fft LABEL unit SOURCES fft_test.cpp LIBS capsflow_fluid)
 capsflow_test(test_fluid_operators LABEL unit SOURCES operators_test.cpp LIBS capsflow_fluid)
+capsflow_test(test_fluid_pure_fluid LABEL unit SOURCES pure_fluid_test.cpp LIBS capsflow_fluid)

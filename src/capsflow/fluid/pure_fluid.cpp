@@ -1,0 +1,58 @@
+#include "capsflow/fluid/pure_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "capsflow/core/error.hpp"
+#include "capsflow/fluid/navier_stokes.hpp"
+#include "capsflow/fluid/stokes.hpp"
+
+namespace capsflow::fluid {
+namespace {
+
+StaggeredVector uniform_force(const Grid& g, const std::array<double, 3>& b) {
+  StaggeredVector f(g);
+  std::fill(f.x.begin(), f.x.end(), b[0]);
+  std::fill(f.y.begin(), f.y.end(), b[1]);
+  std::fill(f.z.begin(), f.z.end(), b[2]);
+  return f;
+}
+
+FluidDiagnostics checked(const Grid& g, const FlowField& f, double t) {
+  const FluidDiagnostics d = diagnose(g, f, t);
+  if (!std::isfinite(d.kinetic_energy))
+    throw NumericalError("pure-fluid run: kinetic energy is not finite at t = " + std::to_string(t) +
+                         " (time step too large for the advection?)");
+  return d;
+}
+
+}  // namespace
+
+long run_pure_fluid(const PureFluidCase& c, const std::function<void(const FluidDiagnostics&)>& row) {
+  if (!(c.re >= 0)) throw ConfigError("pure-fluid run: Re must be >= 0");
+  if (!(c.t_end > 0)) throw ConfigError("pure-fluid run: t_end must be positive");
+  if (c.every < 1) throw ConfigError("pure-fluid run: output interval must be >= 1 step");
+  const Grid& g = c.grid;
+  const StaggeredVector f = uniform_force(g, c.body_force);
+  if (c.re == 0) {
+    StokesSolver s(g, {0.0, 1.0}, c.threads, c.planning);
+    FlowField flow(g);
+    s.solve(f, flow);
+    row(checked(g, flow, 0.0));
+    row(checked(g, flow, c.t_end));
+    return 0;
+  }
+  if (!(c.dt > 0)) throw ConfigError("pure-fluid run: dt must be positive");
+  NavierStokes ns(g, c.re, c.dt, c.threads, c.planning);
+  if (c.initial == InitialFlow::rest) ns.set_rest();
+  const long steps = std::max(1L, std::lround(c.t_end / c.dt));
+  row(checked(g, ns.flow(), ns.time()));
+  for (long n = 1; n <= steps; ++n) {
+    ns.step(f);
+    if (n % c.every == 0 || n == steps) row(checked(g, ns.flow(), ns.time()));
+  }
+  return steps;
+}
+
+}  // namespace capsflow::fluid
