@@ -3,7 +3,8 @@
 // wall handling (pure shear must stay exact; the impulsively started walls must follow the series
 // solution; a single decaying Fourier mode its exact decay), a steady state that is not the
 // Poiseuille profile, a variable-viscosity step that disagrees with the constant one for mu = 1
-// or does not relax to the layered shear solution, divergence above round-off, and restart state that is incomplete (a resumed
+// or does not relax to the layered shear solution, divergence above round-off, results that depend
+// on the thread count, and restart state that is incomplete (a resumed
 // run must be bitwise identical to an uninterrupted one).
 #include "capsflow/fluid/navier_stokes.hpp"
 
@@ -299,6 +300,25 @@ TEST(NavierStokes, VariableViscosityStepNeedsToBeEnabled) {
   const Grid g(4, 4, 4, 1.0, 1.0, 1.0);
   NavierStokes ns(g, 1.0, 0.1, 1, Planning::estimate);
   EXPECT_THROW(ns.step(StaggeredVector(g), ViscosityField(g)), UnsupportedError);
+}
+
+// Our loops split work so that results do not depend on the thread count; with FFTW_ESTIMATE plans
+// the FFTs (FFTW 3.3.10) do not either, so 1 and 2 threads give bitwise the same flow. (With
+// FFTW_MEASURE the plan itself may differ between runs; then only same-plan runs are identical.)
+TEST(NavierStokes, OneAndTwoThreadsGiveBitwiseIdenticalFlows) {
+  const Grid g(48, 40, 36, 4.0, 2.0, 4.0);  // large enough for the threaded loops to engage
+  StaggeredVector f(g);
+  for (auto* a : {&f.x, &f.y, &f.z})
+    for (std::size_t q = 0; q < a->size(); ++q) (*a)[q] = std::sin(0.01 * static_cast<double>(q));
+  NavierStokes a(g, 2.0, 0.05, 1, Planning::estimate), b(g, 2.0, 0.05, 2, Planning::estimate);
+  for (int n = 0; n < 3; ++n) {
+    a.step(f);
+    b.step(f);
+  }
+  EXPECT_EQ(a.flow().u.x, b.flow().u.x);
+  EXPECT_EQ(a.flow().u.y, b.flow().u.y);
+  EXPECT_EQ(a.flow().u.z, b.flow().u.z);
+  EXPECT_EQ(a.flow().p, b.flow().p);
 }
 
 TEST(NavierStokes, RejectsNonPositiveReynoldsOrTimeStep) {
