@@ -24,8 +24,7 @@ NavierStokes::NavierStokes(const Grid& grid, double re, double dt, int threads, 
       stokes_(grid, crank_nicolson(re, dt), threads, planning),
       flow_(grid),
       adv_(grid),
-      adv_prev_(grid),
-      rhs_(grid) {
+      adv_prev_(grid) {
   set_shear();
 }
 
@@ -50,7 +49,8 @@ using detail::periodic_row;
 }  // namespace
 
 // One fused pass per component: N^n = Div(u u) (kept for the next step), Lap u, and
-//   rhs = (Re/dt) u' + Lap u'/2 - Re (3/2 N^n - 1/2 N^{n-1}) + f.
+//   rhs = (Re/dt) u' + Lap u'/2 - Re (3/2 N^n - 1/2 N^{n-1}) + f,
+// written over N^{n-1} (each point reads its N^{n-1} before writing its rhs): one stream less.
 // Same stencils as operators.hpp (advection, laplacian), written with row pointers; fusing them
 // reads u once instead of three times.
 void NavierStokes::build_rhs(const StaggeredVector& f) {
@@ -85,9 +85,9 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
         const double *Wjm = bot ? Wc : row(W, j - 1, i), *Wjp = top ? Wc : row(W, j + 1, i);
         const double *Uipr = Uip;
         const double ybase = g.y(Location::x_face, j);
-        double *nxo = adv_.x.data() + o, *rxo = rhs_.x.data() + o;
+        double *nxo = adv_.x.data() + o, *rxo = adv_prev_.x.data() + o;  // rhs in place of N^{n-1}
         const double *npx = adv_prev_.x.data() + o, *fx = f.x.data() + o;
-        double *nzo = adv_.z.data() + o, *rzo = rhs_.z.data() + o;
+        double *nzo = adv_.z.data() + o, *rzo = adv_prev_.z.data() + o;
         const double *npz = adv_prev_.z.data() + o, *fz = f.z.data() + o;
         periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
           const double uc = Uc[k];
@@ -117,7 +117,7 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
         });
       }
       // y-momentum at interior y-faces j (walls: no equation).
-      double *nyo = adv_.y.data() + o, *ryo = rhs_.y.data() + o;
+      double *nyo = adv_.y.data() + o, *ryo = adv_prev_.y.data() + o;
       if (j == 0 || j == ny) {
         for (int k = 0; k < nz; ++k) nyo[k] = ryo[k] = 0.0;
         continue;
@@ -147,7 +147,7 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
 void NavierStokes::step(const StaggeredVector& f) {
   const Grid& g = grid_;
   build_rhs(f);
-  stokes_.solve_perturbation(rhs_, flow_.u, flow_.p);
+  stokes_.solve_perturbation(adv_prev_, flow_.u, flow_.p);  // adv_prev_ holds the rhs now
   for (int j = 0; j < g.ny; ++j) {
     const double y = g.y(Location::x_face, j);
     double* u = flow_.u.x.data() + g.index(j, 0, 0);
@@ -168,18 +168,20 @@ KrylovReport NavierStokes::step(const StaggeredVector& f, const ViscosityField& 
   build_rhs(f);
   // The explicit Crank-Nicolson half: replace Lap u^n/2 by Div[mu (Grad u^n + Grad u^n^T)]/2.
   laplacian(g, flow_.u, g.wall_u_bottom(), g.wall_u_top(), scratch_);
-  for (auto [r, l] : {std::pair{&rhs_.x, &scratch_.x}, {&rhs_.y, &scratch_.y}, {&rhs_.z, &scratch_.z}})
+  StaggeredVector& rhs = adv_prev_;  // build_rhs wrote the rhs over N^{n-1}
+  for (auto [r, l] : {std::pair{&rhs.x, &scratch_.x}, {&rhs.y, &scratch_.y}, {&rhs.z, &scratch_.z}})
     for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] -= 0.5 * (*l)[q];
   viscous_stress_divergence(g, mu, flow_.u, g.wall_u_bottom(), g.wall_u_top(), scratch_);
-  for (auto [r, l] : {std::pair{&rhs_.x, &scratch_.x}, {&rhs_.y, &scratch_.y}, {&rhs_.z, &scratch_.z}})
+  for (auto [r, l] : {std::pair{&rhs.x, &scratch_.x}, {&rhs.y, &scratch_.y}, {&rhs.z, &scratch_.z}})
     for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] += 0.5 * (*l)[q];
-  const KrylovReport rep = variable_->solve(mu, rhs_, flow_);
+  const KrylovReport rep = variable_->solve(mu, rhs, flow_);
   finish_step();
   return rep;
 }
 
 void NavierStokes::finish_step() {
-  std::swap(adv_prev_, adv_);  // N^n becomes N^{n-1}; swapping vectors moves no data
+  // N^n becomes N^{n-1}; the spent rhs buffer takes the next N. Swapping vectors moves no data.
+  std::swap(adv_prev_, adv_);
   has_prev_ = true;
   t_ += dt_;
   ++steps_;

@@ -65,7 +65,7 @@ class NavierStokes {
   double re_, dt_;
   StokesSolver stokes_;
   FlowField flow_;
-  StaggeredVector adv_, adv_prev_, rhs_;
+  StaggeredVector adv_, adv_prev_;  // N^n (being built), N^{n-1} (overwritten by the rhs in step)
   std::unique_ptr<VariableViscositySolver> variable_;
   StaggeredVector scratch_;  // allocated with variable_
   bool has_prev_ = false;
