@@ -68,3 +68,5 @@ void BM_MembraneFloorJets(benchmark::State& state) {
 BENCHMARK(BM_MembraneFloorJets)->ArgsProduct({{4, 5}, {1, 2}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
+
+BENCHMARK_MAIN();

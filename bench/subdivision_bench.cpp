@@ -64,3 +64,5 @@ void BM_StencilStreamFloor(benchmark::State& state) {
 BENCHMARK(BM_StencilStreamFloor)->ArgsProduct({{4, 5}, {1, 2}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
+
+BENCHMARK_MAIN();

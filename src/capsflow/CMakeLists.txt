@@ -26,3 +26,4 @@ target_link_libraries(capsflow_membrane PUBLIC capsflow_subdivision PRIVATE caps
 
 add_library(capsflow_ib STATIC ib/transfer.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
+add_subdirectory(fluid)
