@@ -193,3 +193,25 @@ TEST_F(Cli, MaterialTester) {
   EXPECT_OUTPUT_HAS(shell, "\"T1\": 0.43552");  // validation notes 1: NH 0.435526
   EXPECT_NE(capsflow("material --stretch -1").code, 0);
 }
+
+TEST_F(Cli, PureFluidRunWritesFluidCsv) {
+  // Stokes Poiseuille-Couette flow: walls at +-1 moving at +-1 and a unit body force along x;
+  // the wall shear stresses are 1 - 1 = 0 (top) and 1 + 1 = 2 (bottom), exact on the grid.
+  const std::string cfg = write("pois.toml",
+                                "[domain]\nsize = [4.0, 2.0, 4.0]\n[grid]\ncells = [8, 16, 8]\n"
+                                "[flow]\nbody_force = [1.0, 0.0, 0.0]\n[time]\nt_end = 1.0\n");
+  auto r = capsflow("run " + cfg + " --out " + (dir / "pois").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream csv(read(dir / "pois" / "fluid.csv"));
+  std::string header, row, last;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,kinetic_energy,wall_shear_top,wall_shear_bottom,flow_rate,max_divergence");
+  while (std::getline(csv, row)) last = row;
+  double t, ke, top, bottom, q, div;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &t, &ke, &top, &bottom, &q, &div), 6) << last;
+  EXPECT_EQ(t, 1.0);
+  EXPECT_NEAR(top, 0.0, 1e-12);
+  EXPECT_NEAR(bottom, 2.0, 1e-12);
+  EXPECT_LT(div, 1e-12);
+  EXPECT_NE(read(dir / "pois" / "summary.json").find("\"status\": \"finished\""), std::string::npos);
+}

@@ -66,7 +66,7 @@ TEST(LoaderErrors, KeyInTheWrongSectionNamesItsSection) {
 
 TEST(LoaderErrors, UnknownSection) {
   expect_contains(error_of("[gird]\ncells = [8, 8, 8]\n"), {"case.toml:1:2", "gird", "unknown section", "did you mean [grid]"});
-  expect_contains(error_of("[solver]\nx = 1\n"), {"unknown section", "sections are domain"});
+  expect_contains(error_of("[physics]\nx = 1\n"), {"unknown section", "sections are domain"});
 }
 
 TEST(LoaderErrors, WrongTypeSaysWhatWasGotAndWhatIsExpected) {

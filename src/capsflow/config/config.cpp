@@ -89,6 +89,9 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.domain.size = rd.get<Real3>("domain", "size");
   cfg.grid.cells = rd.get<Int3>("grid", "cells");
   cfg.flow.Re = rd.get<double>("flow", "Re");
+  cfg.flow.initial = parse_enum(rd.get<std::string>("flow", "initial"), initial_flow_names);
+  cfg.flow.body_force = rd.get<Real3>("flow", "body_force");
+  cfg.solver.fft_planning = parse_enum(rd.get<std::string>("solver", "fft_planning"), fft_planning_names);
   cfg.time.t_end = rd.get<double>("time", "t_end");
   if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
   cfg.output.every = rd.get<std::int64_t>("output", "every");
@@ -163,7 +166,9 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"capsule.base", enum_names(base_names)},
           {"capsule.scheme", enum_names(scheme_names)},
           {"capsule.law", enum_names(law_names)},
-          {"capsule.bending_force", enum_names(bending_force_names)}};
+          {"capsule.bending_force", enum_names(bending_force_names)},
+          {"flow.initial", enum_names(initial_flow_names)},
+          {"solver.fft_planning", enum_names(fft_planning_names)}};
 }
 
 }  // namespace capsflow::config

@@ -47,8 +47,21 @@ struct GridConfig {
   Int3 cells;  // Nx, Ny, Nz
 };
 
+enum class InitialFlow { shear, rest };
+enum class FftPlanning { estimate, measure };
+inline constexpr std::array<EnumName<InitialFlow>, 2> initial_flow_names{
+    {{"shear", InitialFlow::shear}, {"rest", InitialFlow::rest}}};
+inline constexpr std::array<EnumName<FftPlanning>, 2> fft_planning_names{
+    {{"estimate", FftPlanning::estimate}, {"measure", FftPlanning::measure}}};
+
 struct FlowConfig {
-  double Re;  // rho * shear rate * a^2 / mu; 0 = Stokes
+  double Re;           // rho * shear rate * a^2 / mu; 0 = Stokes
+  InitialFlow initial;
+  Real3 body_force;    // [mu shear rate / a]
+};
+
+struct SolverConfig {
+  FftPlanning fft_planning;
 };
 
 struct TimeConfig {
@@ -86,6 +99,7 @@ struct Config {
   DomainConfig domain;
   GridConfig grid;
   FlowConfig flow;
+  SolverConfig solver;
   TimeConfig time;
   OutputConfig output;
   std::vector<CapsuleConfig> capsules;

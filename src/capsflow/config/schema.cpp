@@ -58,7 +58,16 @@ std::vector<SectionSpec> make_schema() {
 
   s.push_back({"flow", false, "The suspending fluid.",
                {{"Re", Kind::real, "1", "Reynolds number rho * shear rate * a^2 / mu; 0 solves Stokes flow.",
-                 Value{0.0}, non_negative(), {}, std::nullopt, false, "", ""}}});
+                 Value{0.0}, non_negative(), {}, std::nullopt, false, "", ""},
+                {"initial", Kind::choice, "", "Initial flow: the shear flow u = (y, 0, 0), or rest with the walls started impulsively.",
+                 Value{std::string("shear")}, {}, {"shear", "rest"}, std::nullopt, false, "", ""},
+                {"body_force", Kind::real3, "mu shear rate / a", "Uniform body force per volume (e.g. a pressure gradient driving Poiseuille flow).",
+                 Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt, false, "", ""}}});
+
+  s.push_back({"solver", false, "Numerical options of the fluid solver.",
+               {{"fft_planning", Kind::choice, "", "FFTW planning: estimate (reproducible across processes) or measure (faster transforms, slower start).",
+                 Value{std::string("estimate")}, {}, {"estimate", "measure"}, std::nullopt, false, "",
+                 "measure plans can differ between processes, so a resumed run is bitwise identical only with estimate."}}});
 
   s.push_back({"time", false, "Time stepping. Time is measured in units of 1/shear rate.",
                {{"t_end", Kind::real, "1/shear rate", "Simulated time at which the run stops.", Value{10.0},
