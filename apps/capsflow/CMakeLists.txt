@@ -1,7 +1,7 @@
 add_library(capsflow_app STATIC case_plan.cpp run_command.cpp info.cpp surface_command.cpp material_command.cpp cli.cpp)
 target_include_directories(capsflow_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(capsflow_app
-  PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_fluid
+  PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_fluid capsflow_sim
   PRIVATE capsflow_options CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen
           PkgConfig::FFTW3 ${FFTW3_THREADS_LIB} hdf5::hdf5 OpenMP::OpenMP_CXX)
 

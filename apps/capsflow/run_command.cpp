@@ -12,6 +12,7 @@
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/fluid/pure_fluid.hpp"
+#include "capsflow/sim/simulation.hpp"
 #include "capsflow/io/progress.hpp"
 #include "capsflow/io/json_writer.hpp"
 #include "capsflow/io/run_directory.hpp"
@@ -92,6 +93,65 @@ std::pair<long, double> run_fluid_only(const config::Config& cfg, const io::RunD
   return {steps, t_last};
 }
 
+// capsules.csv: one row per capsule per output step. Units in docs/output.md.
+std::string capsule_csv_header() { return "t,capsule,cx,cy,cz,D,theta,volume,area,L,B,energy,max_force"; }
+
+std::string capsule_csv_row(double t, std::size_t c, const sim::CapsuleRow& r) {
+  const auto& s = r.shape;
+  return fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", t, c,
+                     s.centroid.x, s.centroid.y, s.centroid.z, s.D, s.theta, s.volume, s.area, s.L, s.B, r.energy, r.max_force);
+}
+
+struct CapsuleRunResult {
+  long steps = 0;
+  double t = 0;
+  std::vector<io::JsonObject> capsules;  // last diagnostics per capsule
+};
+
+std::vector<io::JsonObject> capsule_summaries(const sim::Simulation& s, const std::vector<sim::CapsuleRow>& rows) {
+  std::vector<io::JsonObject> out;
+  for (std::size_t c = 0; c < rows.size(); ++c) {
+    const auto& sh = rows[c].shape;
+    io::JsonObject j;
+    j.set("D", sh.D).set("theta", sh.theta).set("centroid", std::vector<double>{sh.centroid.x, sh.centroid.y, sh.centroid.z})
+        .set("volume_change", sh.volume / s.initial_volumes()[c] - 1.0);
+    out.push_back(j);
+  }
+  return out;
+}
+
+// A case with capsules: the coupled time loop; writes capsules.csv and fluid.csv row by row.
+CapsuleRunResult run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, int threads,
+                              CapsuleRunResult& progress_out) {
+  sim::Simulation s(cfg, threads);
+  const auto& e = s.estimate();
+  log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}), dx = {:.4g}",
+                        s.dt(), s.total_steps(), e.dt, e.elastic, e.bending, e.advective, e.dx));
+  std::ofstream caps(dir.file("capsules.csv")), fl(dir.file("fluid.csv"));
+  if (!caps || !fl) throw IoError(fmt::format("cannot write the time series in '{}'", dir.path().string()));
+  caps << capsule_csv_header() << '\n';
+  fl << fluid::fluid_csv_header() << '\n';
+  io::Progress progress(0.0, cfg.time.t_end, 0, std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
+  const auto output = [&] {
+    const auto rows = s.capsule_rows();
+    for (std::size_t c = 0; c < rows.size(); ++c) caps << capsule_csv_row(s.time(), c, rows[c]) << '\n';
+    fl << fluid::fluid_csv_row(s.fluid_diagnostics()) << '\n';
+    caps.flush();  // a crash loses at most the current rows
+    fl.flush();
+    progress_out.steps = s.steps();
+    progress_out.t = s.time();
+    progress_out.capsules = capsule_summaries(s, rows);
+  };
+  output();
+  while (s.steps() < s.total_steps()) {
+    s.step();
+    if (s.steps() % cfg.output.every == 0 || s.steps() == s.total_steps()) output();
+    progress.update(s.steps(), s.time());
+  }
+  progress.finish(s.steps(), s.time());
+  return progress_out;
+}
+
 }  // namespace
 
 std::string show_config(const std::optional<fs::path>& file, const std::vector<std::string>& overrides) {
@@ -103,11 +163,6 @@ int run_case(const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   const config::Config cfg = config::build(load(opt.config, opt.overrides));
   // Refuse before creating anything, so no empty run directory is left behind.
-  if (!opt.dry_run && !cfg.capsules.empty())
-    throw UnsupportedError(
-        "this build of capsflow can run the fluid alone (no [[capsule]]) but cannot step capsules yet: the "
-        "coupled capsule-fluid time loop is not part of it. Run with --dry-run to validate the case and write its "
-        "run directory and plan.");
   const int threads = apply_threads(opt.threads);
   const fs::path out = opt.out ? *opt.out : io::default_run_path(opt.config ? opt.config->stem().string() : "default");
   const auto dir = io::RunDirectory::create(out, cfg.resolved.to_toml(), opt.force);
@@ -121,6 +176,8 @@ int run_case(const RunOptions& opt) {
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
+  CapsuleRunResult last;  // the last output of a capsule run, kept for a failure summary
+  long failed_steps = 0;
   try {
     const CasePlan plan = make_plan(cfg);
     const std::string text = describe(cfg, plan);
@@ -130,17 +187,29 @@ int run_case(const RunOptions& opt) {
     if (opt.dry_run) {
       log.write(fmt::format("dry run: set-up complete, 0 steps, wall time {:.3f} s", elapsed()));
       dir.write_file_atomic("summary.json", summary("planned", cfg, threads, elapsed()).dump());
-    } else {
+    } else if (cfg.capsules.empty()) {
       const auto [steps, t] = run_fluid_only(cfg, dir, log, threads);
       log.write(fmt::format("finished: {} steps, t = {}, wall time {:.3f} s", steps, t, elapsed()));
       dir.write_file_atomic("summary.json", summary("finished", cfg, threads, elapsed(), steps, t).dump());
+    } else {
+      try {
+        run_capsules(cfg, dir, log, threads, last);
+      } catch (const std::exception&) {
+        failed_steps = last.steps;
+        throw;
+      }
+      log.write(fmt::format("finished: {} steps, t = {}, wall time {:.3f} s", last.steps, last.t, elapsed()));
+      dir.write_file_atomic("summary.json",
+                            summary("finished", cfg, threads, elapsed(), last.steps, last.t).set("capsules", last.capsules).dump());
     }
     std::cout << fmt::format("run directory {}\n", dir.path().string());
     return 0;
   } catch (const std::exception& e) {
     // Leave a record of the failure in the run directory before reporting it.
     log.write(std::string("failed: ") + e.what());
-    dir.write_file_atomic("summary.json", summary("failed", cfg, threads, elapsed()).set("error", e.what()).dump());
+    auto j = summary("failed", cfg, threads, elapsed(), failed_steps, last.t).set("error", e.what());
+    if (!last.capsules.empty()) j.set("capsules", last.capsules);
+    dir.write_file_atomic("summary.json", j.dump());
     throw;
   }
 }

@@ -27,3 +27,10 @@ target_link_libraries(capsflow_membrane PUBLIC capsflow_subdivision PRIVATE caps
 add_library(capsflow_ib STATIC ib/transfer.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
+
+add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
+target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
+
+add_library(capsflow_sim STATIC sim/capsule.cpp sim/simulation.cpp)
+target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
+                      PRIVATE capsflow_options fmt::fmt)

@@ -137,11 +137,30 @@ TEST_F(Cli, DryRunOfTheDefaultCaseMakesACompleteRunDirectory) {
   EXPECT_NE(read(out / "config.toml").find("Re = 0.01"), std::string::npos);
 }
 
-TEST_F(Cli, RunWithoutDryRunSaysWhatIsMissing) {
-  auto r = capsflow("run --out " + (dir / "r").string());
-  EXPECT_EQ(r.code, 5);
-  EXPECT_OUTPUT_HAS(r, "--dry-run");
-  EXPECT_FALSE(fs::exists(dir / "r"));
+TEST_F(Cli, CapsuleRunWritesTimeSeriesAndSummary) {
+  const fs::path out = dir / "caps";
+  auto r = capsflow("run --out " + out.string() +
+                    " --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=3 --set time.t_end=0.25"
+                    " --set output.every=4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string csv = read(out / "capsules.csv");
+  EXPECT_EQ(csv.rfind("t,capsule,cx,cy,cz,D,theta,volume,area", 0), 0u) << csv.substr(0, 80);
+  EXPECT_NE(read(out / "fluid.csv").find("t,kinetic_energy"), std::string::npos);
+  const std::string summary = read(out / "summary.json");
+  for (const char* key : {"\"status\": \"finished\"", "\"steps\": 16", "\"capsules\": [{\"D\":", "\"volume_change\":"})
+    EXPECT_NE(summary.find(key), std::string::npos) << key << " in " << summary;
+}
+
+TEST_F(Cli, FailedRunsLeaveASummary) {
+  const fs::path out = dir / "bad";
+  auto r = capsflow("run --out " + out.string() + " --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0]"
+                    " --set capsule[0].level=3 --set time.dt=0.3 --set time.t_end=3.0");
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_OUTPUT_HAS(r, "unstable");
+  EXPECT_NE(read(out / "summary.json").find("\"status\": \"failed\""), std::string::npos);
+  auto lam = capsflow("run --out " + (dir / "lam").string() + " --set capsule[0].viscosity_ratio=2.0");
+  EXPECT_EQ(lam.code, 5);
+  EXPECT_OUTPUT_HAS(lam, "indicator");
 }
 
 TEST_F(Cli, ResumeFailsClearly) {

@@ -26,3 +26,12 @@ TEST(JsonObject, OrderedMembersAndTypes) {
   EXPECT_EQ(j.dump(-1).rfind("{\"status\":\"failed\"", 0), 0u);
   EXPECT_EQ(JsonObject{}.dump(), "{}");
 }
+
+TEST(JsonObject, Arrays) {
+  JsonObject a, b;
+  a.set("D", 0.25);
+  b.set("D", 0.5);
+  JsonObject j;
+  j.set("capsules", std::vector<JsonObject>{a, b}).set("centroid", std::vector<double>{1.0, -2.5, std::nan("")});
+  EXPECT_EQ(j.dump(-1), R"({"capsules":[{"D":0.25},{"D":0.5}],"centroid":[1,-2.5,null]})");
+}

@@ -42,6 +42,24 @@ JsonObject& JsonObject::set(const std::string& key, std::int64_t value) { return
 JsonObject& JsonObject::set(const std::string& key, bool value) { return set_raw(key, value ? "true" : "false"); }
 JsonObject& JsonObject::set(const std::string& key, const JsonObject& value) { return set_raw(key, value.dump(-1)); }
 
+JsonObject& JsonObject::set(const std::string& key, const std::vector<JsonObject>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    out += values[i].dump(-1);
+  }
+  return set_raw(key, out + "]");
+}
+
+JsonObject& JsonObject::set(const std::string& key, const std::vector<double>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    out += std::isfinite(values[i]) ? fmt::format("{}", values[i]) : std::string("null");
+  }
+  return set_raw(key, out + "]");
+}
+
 std::string JsonObject::dump(int indent) const {
   if (members_.empty()) return "{}";
   const bool pretty = indent >= 0;

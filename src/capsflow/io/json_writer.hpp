@@ -17,6 +17,8 @@ class JsonObject {
   JsonObject& set(const std::string& key, int value) { return set(key, static_cast<std::int64_t>(value)); }
   JsonObject& set(const std::string& key, bool value);
   JsonObject& set(const std::string& key, const JsonObject& value);
+  JsonObject& set(const std::string& key, const std::vector<JsonObject>& values);  // an array of objects
+  JsonObject& set(const std::string& key, const std::vector<double>& values);      // an array of numbers
 
   std::string dump(int indent = 2) const;
 

@@ -21,17 +21,23 @@ PointGeometry point_geometry(const SurfaceJet& j) {
 }
 
 SurfaceIntegrals integrate(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets) {
+  // Positions relative to the mean quadrature point x0: the one-point rule's
+  // sum of n dA is not exactly zero, so volume and centroid would otherwise
+  // depend on where the capsule is (by ~1e-5 a for a shift of a few a).
+  Vec3 x0;
+  for (int p = 0; p < s.point_count(); ++p) x0 += jets[p].x;
+  x0 = x0 / static_cast<double>(s.point_count());
   SurfaceIntegrals r;
   Vec3 first_moment;
   for (int p = 0; p < s.point_count(); ++p) {
     const Vec3 m = cross(jets[p].a1, jets[p].a2);  // n dA per unit parametric area
-    const Vec3& x = jets[p].x;
+    const Vec3 x = jets[p].x - x0;
     const double w = s.weight(p);
     r.area += w * norm(m);
     r.volume += w * dot(x, m) / 3.0;                 // V = (1/3) closed-surface integral of x . n
     first_moment += w * 0.5 * Vec3{x.x * x.x * m.x, x.y * x.y * m.y, x.z * x.z * m.z};  // int x_i dV = (1/2) int x_i^2 n_i dA
   }
-  r.centroid = first_moment / r.volume;
+  r.centroid = x0 + first_moment / r.volume;
   const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(r.area / (4.0 * std::numbers::pi), 1.5);
   r.reduced_volume = r.volume / sphere_volume;
   return r;

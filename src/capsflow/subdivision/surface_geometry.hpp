@@ -24,7 +24,7 @@ PointGeometry point_geometry(const SurfaceJet& jet);
 
 struct SurfaceIntegrals {
   double area = 0;       // [a^2]
-  double volume = 0;     // enclosed, from the divergence theorem [a^3]
+  double volume = 0;     // enclosed, from the divergence theorem, relative to the mean point [a^3]
   Vec3 centroid;         // of the enclosed volume [a]
   double reduced_volume = 0;  // V / ((4 pi / 3) (A / 4 pi)^(3/2)); 1 for a sphere
 };

@@ -1,0 +1,87 @@
+// The coupled simulation. Catches: capsules not carried by the flow, volume
+// drift, an unstable default time step, instabilities that produce NaNs
+// instead of an error, runs that are not reproducible, and (regression guard)
+// a change of D after a fixed time.
+#include "capsflow/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "capsflow/config/loader.hpp"
+#include "capsflow/core/error.hpp"
+
+using namespace capsflow;
+
+namespace {
+// A small case: 8^3 box, 32^3 cells, one 1280-element capsule.
+config::Config small_case(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> o{"domain.size=[8.0, 8.0, 8.0]", "grid.cells=[32, 32, 32]", "capsule[0].level=3", "time.t_end=1.0"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return config::build(config::builtin_default(o));
+}
+sim::Simulation run(const config::Config& cfg) {
+  sim::Simulation s(cfg, 2);
+  while (s.steps() < s.total_steps()) s.step();
+  return s;
+}
+}  // namespace
+
+TEST(Simulation, TimeStepEstimate) {
+  const auto cfg = small_case();  // h = 0.25, Ca = 0.3, kappa_B = 0.01 / 0.1 = 0.1
+  sim::Simulation s(cfg, 1);
+  EXPECT_DOUBLE_EQ(s.estimate().elastic, 0.3 * 0.25);
+  EXPECT_DOUBLE_EQ(s.estimate().bending, 0.25 * 0.25 * 0.25 / 0.1);
+  EXPECT_DOUBLE_EQ(s.estimate().advective, 0.25 * 0.25 / 4.0);
+  EXPECT_DOUBLE_EQ(s.dt(), 1.0 / 64);
+  EXPECT_EQ(s.total_steps(), 64);
+}
+
+TEST(Simulation, CapsuleIsCarriedByTheShearAndKeepsItsVolume) {
+  const auto s = run(small_case({"capsule[0].center=[0.0, 1.0, 0.0]"}));
+  const auto row = s.capsule_rows()[0];
+  // The centroid moves with about the undisturbed flow u = y; measured 2.4 % faster at this
+  // coarse resolution (h = a/4), which this sanity check allows, not a validation.
+  EXPECT_NEAR(row.shape.centroid.x, 1.0, 0.05);
+  EXPECT_NEAR(row.shape.centroid.y, 1.0, 0.01);
+  const double drift = std::abs(row.shape.volume / s.initial_volumes()[0] - 1);
+  std::printf("volume drift after t = 1: %.3e; D = %.5f\n", drift, row.shape.D);
+  EXPECT_LT(drift, 1e-3);
+  EXPECT_GT(row.shape.D, 0.2);
+}
+
+TEST(Simulation, RegressionGuardOnD) {
+  // REGRESSION GUARD, not a validation: D at t = 1 of the small case against
+  // the value this code gives at a finer setting (64^3, 5120 elements, same
+  // box: D = 0.2969); the coarse run must stay within 1e-3 of it.
+  const auto s = run(small_case());
+  const double D = s.capsule_rows()[0].shape.D;
+  std::printf("D(t = 1) = %.6f at 32^3 / 1280 elements (fine: 0.2969)\n", D);
+  EXPECT_NEAR(D, 0.2969, 1e-3);
+}
+
+TEST(Simulation, ReproducibleBitForBit) {
+  const auto a = run(small_case({"time.t_end=0.25"}));
+  const auto b = run(small_case({"time.t_end=0.25"}));
+  const auto& xa = a.capsules()[0].x;
+  const auto& xb = b.capsules()[0].x;
+  EXPECT_EQ(std::memcmp(xa.data(), xb.data(), xa.size() * sizeof(Vec3)), 0);
+}
+
+TEST(Simulation, InstabilityIsAnErrorNotNaN) {
+  sim::Simulation s(small_case({"time.dt=0.2"}), 1);
+  try {
+    for (int i = 0; i < 5; ++i) s.step();
+    FAIL() << "no error";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("reduce time.dt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulation, RefusesWhatItCannotDoYet) {
+  EXPECT_THROW(sim::Simulation(small_case({"capsule[0].viscosity_ratio=2.0"}), 1), UnsupportedError);
+  // A capsule 0.4 a from a wall with h = 0.25: the kernel would reach through it.
+  sim::Simulation near(small_case({"capsule[0].center=[0.0, 2.6, 0.0]"}), 1);
+  EXPECT_THROW(near.step(), NumericalError);
+}
