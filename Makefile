@@ -1,5 +1,5 @@
 # capsflow: the two commands of the README, plus the targets around them.
-#   make demo           install deps, build (Release), run the built-in default case
+#   make demo           install deps, build (Release), run the built-in default case and plot it
 #   make test           install deps, build (Release), run every test except label `slow`
 #   make test-all       ... including `slow`
 #   make test-sanitize  unit tests under AddressSanitizer + UndefinedBehaviorSanitizer
@@ -17,8 +17,10 @@ build: deps
 	cmake --preset release
 	cmake --build --preset release -j $(JOBS)
 
+# The built-in default case (a capsule in shear flow, ~15 s on 2 cores), then its D(t), theta(t) plot.
 demo: build
-	$(EXE) run --dry-run --out runs/demo --force
+	$(EXE) run --out runs/demo --force --set output.every=10
+	/usr/bin/python3 tools/plot_capsules.py runs/demo
 
 test: build
 	ctest --preset release -j $(JOBS)

@@ -58,8 +58,13 @@ void spread(const Lattice& L, Kernel kernel, const std::vector<Vec3>& points, co
             double* field, const std::string& what) {
   const double inv_volume = 1.0 / L.cell_volume();
   const int np = static_cast<int>(points.size());
-  // Validate (and throw) outside the parallel region.
-  std::vector<Stencil3D> st(static_cast<std::size_t>(np));
+  // Validate (and throw) outside the parallel region. The buffer grows to the
+  // largest marker count once and is reused, so a time step allocates nothing.
+  // (thread_local for callers on several threads; the parallel region below
+  // reads the calling thread's buffer through this reference.)
+  static thread_local std::vector<Stencil3D> buffer;
+  buffer.resize(static_cast<std::size_t>(np));
+  std::vector<Stencil3D>& st = buffer;
   for (int p = 0; p < np; ++p) st[p] = stencil_3d(L, kernel, points[p], p, what);
 #pragma omp parallel
   {

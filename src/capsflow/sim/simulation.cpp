@@ -60,6 +60,7 @@ Simulation::Simulation(const config::Config& cfg, int threads) : cfg_(cfg), grid
   for (const auto& c : cfg.capsules) {
     capsules_.push_back(make_capsule(c));
     largest = std::max(largest, capsules_.back().x.size());
+    marker_names_.push_back(fmt::format("capsule {} control point", capsules_.size() - 1));
   }
   values_.resize(largest);
   component_.resize(largest);
@@ -95,11 +96,10 @@ void Simulation::spread_forces() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     Capsule& cap = capsules_[c];
     cap.forces->compute(cap.x, cap.F);
-    const std::string what = fmt::format("capsule {} control point", c);
+    values_.resize(cap.x.size());  // within the capacity reserved at set-up
     for (int d = 0; d < 3; ++d) {
-      values_.resize(cap.x.size());
       for (std::size_t i = 0; i < cap.x.size(); ++i) values_[i] = cap.F[i][d];
-      ib::spread(lattice_[d], ib::Kernel::peskin4, cap.x, values_, target[d], what);
+      ib::spread(lattice_[d], ib::Kernel::peskin4, cap.x, values_, target[d], marker_names_[c]);
     }
   }
 }
@@ -109,9 +109,8 @@ void Simulation::interpolate_velocities() {
   const double* source[3] = {u.x.data(), u.y.data() + grid_.plane(), u.z.data()};
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     Capsule& cap = capsules_[c];
-    const std::string what = fmt::format("capsule {} control point", c);
     for (int d = 0; d < 3; ++d) {
-      ib::interpolate(lattice_[d], ib::Kernel::peskin4, source[d], cap.x, component_, what);
+      ib::interpolate(lattice_[d], ib::Kernel::peskin4, source[d], cap.x, component_, marker_names_[c]);
       for (std::size_t i = 0; i < cap.x.size(); ++i) cap.U[i][d] = component_[i];
     }
   }
@@ -147,10 +146,9 @@ fluid::FluidDiagnostics Simulation::fluid_diagnostics() const { return fluid::di
 std::vector<CapsuleRow> Simulation::capsule_rows() const {
   std::vector<CapsuleRow> rows;
   for (const auto& c : capsules_) {
-    std::vector<subdivision::SurfaceJet> jets;
-    c.stencils->evaluate(c.x, jets);
+    c.stencils->evaluate(c.x, jets_);
     CapsuleRow r;
-    r.shape = analysis::capsule_shape(*c.stencils, jets);
+    r.shape = analysis::capsule_shape(*c.stencils, jets_);
     r.energy = c.forces->last_in_plane_energy() + c.forces->last_bending_energy();
     for (const auto& f : c.F) r.max_force = std::max(r.max_force, norm(f));
     rows.push_back(r);

@@ -12,6 +12,7 @@
 // that produces a non-finite velocity, or moves a marker more than half a
 // grid cell, stops the run with a NumericalError saying so.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "capsflow/analysis/taylor_deformation.hpp"
@@ -77,6 +78,8 @@ class Simulation {
   ib::Lattice lattice_[3];
   std::vector<Capsule> capsules_;
   std::vector<double> values_, component_;  // scratch, sized once
+  std::vector<std::string> marker_names_;   // "capsule c control point", for error messages
+  mutable std::vector<subdivision::SurfaceJet> jets_;  // scratch for diagnostics
   std::vector<double> initial_volume_;
   StepEstimate estimate_{};
   double t_ = 0, dt_ = 0;

@@ -17,16 +17,7 @@ Rules rules_of(Evaluation mode) { return mode == Evaluation::loop ? Rules::origi
 
 SurfaceJet evaluate_jet(const PointStencil& s, const std::vector<Vec3>& control) {
   SurfaceJet j;
-  for (std::size_t k = 0; k < s.vertices.size(); ++k) {
-    const Vec3& X = control[s.vertices[k]];
-    const auto& w = s.weights[k];
-    j.x += w[0] * X;
-    j.a1 += w[1] * X;
-    j.a2 += w[2] * X;
-    j.a11 += w[3] * X;
-    j.a12 += w[4] * X;
-    j.a22 += w[5] * X;
-  }
+  for (std::size_t k = 0; k < s.vertices.size(); ++k) accumulate(j, control[s.vertices[k]], s.weights[k].data());
   return j;
 }
 

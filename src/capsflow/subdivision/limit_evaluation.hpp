@@ -44,6 +44,16 @@ struct SurfaceJet {
   Vec3 x, a1, a2, a11, a12, a22;
 };
 
+// Adds one control point X with its 6 weights (x, x_1, x_2, x_11, x_12, x_22) to a jet.
+inline void accumulate(SurfaceJet& j, const Vec3& X, const double* w) {
+  j.x += w[0] * X;
+  j.a1 += w[1] * X;
+  j.a2 += w[2] * X;
+  j.a11 += w[3] * X;
+  j.a12 += w[4] * X;
+  j.a22 += w[5] * X;
+}
+
 // The jet of a stencil applied to control points.
 SurfaceJet evaluate_jet(const PointStencil& stencil, const std::vector<Vec3>& control);
 

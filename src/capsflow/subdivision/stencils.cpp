@@ -30,16 +30,7 @@ SurfaceStencils::SurfaceStencils(const mesh::TriMesh& mesh, Evaluation mode, Qua
 
 SurfaceJet SurfaceStencils::evaluate_point(const std::vector<Vec3>& control, int p) const {
   SurfaceJet j;
-  for (int k = offset_[p]; k < offset_[p + 1]; ++k) {
-    const Vec3& X = control[vertex_[k]];
-    const double* w = &weight_[6 * static_cast<std::size_t>(k)];
-    j.x += w[0] * X;
-    j.a1 += w[1] * X;
-    j.a2 += w[2] * X;
-    j.a11 += w[3] * X;
-    j.a12 += w[4] * X;
-    j.a22 += w[5] * X;
-  }
+  for (int k = offset_[p]; k < offset_[p + 1]; ++k) accumulate(j, control[vertex_[k]], &weight_[6 * static_cast<std::size_t>(k)]);
   return j;
 }
 
