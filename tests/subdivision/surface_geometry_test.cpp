@@ -209,3 +209,39 @@ TEST(VertexLimits, AgreeWithPatchEvaluationAtCorners) {
     }
   }
 }
+
+TEST(VertexCurvatures, SphereAndRegularCorners) {
+  // On the 5120-element sphere: regular vertices within 1 % (3.3 % next to an
+  // EV in modified_loop mode); at the extraordinary vertices themselves the
+  // limit curvature is 39 % (loop) and 24 % (modified_loop) off 1/a, at every
+  // level (1280 ... 20480): a property of the limit surface there, which the
+  // one-point rule never samples (documented in docs/subdivision.md).
+  const mesh::TriMesh m = mesh::geodesic_sphere(Base::icosahedron, 4);
+  const mesh::Topology t(m.faces, static_cast<int>(m.vertices.size()));
+  for (Evaluation mode : {Evaluation::loop, Evaluation::modified_loop}) {
+    const auto vc = vertex_curvatures(t, m.faces, m.vertices, mode);
+    double at_ev = 0, next = 0, other = 0;
+    for (int v = 0; v < t.vertex_count(); ++v) {
+      const double e = std::abs(-vc.kappa_m[v] - 1);
+      bool beside = false;
+      for (int w : t.ring(v)) beside = beside || t.valence(w) != 6;
+      double& slot = t.valence(v) != 6 ? at_ev : (beside ? next : other);
+      slot = std::max(slot, e);
+    }
+    std::printf("vertex curvature, mode %d: max |H a - 1| at EVs %.4f, next to EVs %.4f, elsewhere %.4f\n",
+                static_cast<int>(mode), at_ev, next, other);
+    EXPECT_LT(other, 0.011);
+    EXPECT_LT(next, 0.035);
+    EXPECT_GT(at_ev, 0.2);
+    EXPECT_LT(at_ev, 0.4);
+    // A regular vertex away from the EVs: all six incident corners agree.
+    int v = 0;
+    while (t.valence(v) != 6 || extraordinary_corners(t, {v, t.ring(v)[0], t.ring(v)[1]}) > 0) ++v;
+    for (int w : t.ring(v)) {
+      const auto faces = test_meshes::rotate_to(m.faces, t.face_of(v, w), v);
+      const auto g = point_geometry(evaluate_jet(limit_stencil(t, faces, t.face_of(v, w), 0, 0, mode), m.vertices));
+      EXPECT_NEAR(g.kappa_m, vc.kappa_m[v], 1e-12);
+      EXPECT_NEAR(g.gaussian, vc.gaussian[v], 1e-12);
+    }
+  }
+}

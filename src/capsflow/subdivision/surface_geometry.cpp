@@ -108,4 +108,27 @@ VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<mesh::F
   return out;
 }
 
+VertexCurvatures vertex_curvatures(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
+                                   const std::vector<Vec3>& control, Evaluation mode) {
+  const int nv = topo.vertex_count();
+  VertexCurvatures out{std::vector<double>(static_cast<std::size_t>(nv)), std::vector<double>(static_cast<std::size_t>(nv))};
+  std::vector<mesh::Face> rotated = faces;
+  const double near = std::pow(2.0, -14);
+  for (int v = 0; v < nv; ++v) {
+    const auto ring = topo.ring(v);
+    const bool regular = ring.size() == 6;
+    const std::size_t uses = regular ? 1 : ring.size();  // one corner suffices where the surface is C2
+    for (std::size_t k = 0; k < uses; ++k) {
+      const int f = topo.face_of(v, ring[k]);
+      rotated[f] = {v, ring[k], topo.opp(v, ring[k])};
+      const double s = regular ? 0.0 : near;
+      const PointGeometry g = point_geometry(evaluate_jet(limit_stencil(topo, rotated, f, s, s, mode), control));
+      rotated[f] = faces[f];
+      out.kappa_m[v] += g.kappa_m / static_cast<double>(uses);
+      out.gaussian[v] += g.gaussian / static_cast<double>(uses);
+    }
+  }
+  return out;
+}
+
 }  // namespace capsflow::subdivision

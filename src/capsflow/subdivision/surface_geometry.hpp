@@ -49,4 +49,16 @@ struct VertexLimits {
 VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
                            const std::vector<Vec3>& control, Evaluation mode);
 
+// Mean (kappa_m) and Gaussian curvature of the limit surface at the control
+// vertices. Regular vertices: the exact value at the corner of an incident
+// element (the recursion ends there). Extraordinary vertices: the curvature
+// is only a limit (bounded for modified Loop, n >= 4; umbilic-or-divergent
+// cases for original Loop, docs/subdivision.md), so the value reported is
+// the mean over the incident elements at 2^-14 from the vertex.
+struct VertexCurvatures {
+  std::vector<double> kappa_m, gaussian;
+};
+VertexCurvatures vertex_curvatures(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
+                                   const std::vector<Vec3>& control, Evaluation mode);
+
 }  // namespace capsflow::subdivision
