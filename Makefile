@@ -44,6 +44,8 @@ bench: build
 	    --benchmark_out_format=json $(BENCH_ARGS)
 	build/release/bench/fluid_bench --benchmark_out=build/release/bench/fluid_bench.json \
 	    --benchmark_out_format=json $(BENCH_ARGS)
+	build/release/bench/step_bench --benchmark_out=build/release/bench/step_bench.json \
+	    --benchmark_out_format=json $(BENCH_ARGS)
 
 clean:
 	rm -rf build
