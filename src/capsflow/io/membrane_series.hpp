@@ -1,0 +1,49 @@
+#pragma once
+// Membrane output that ParaView opens: one HDF5 file per output step
+// (RUN/capsules/step_NNNNNN.h5, a group per capsule with its points,
+// triangles and per-vertex fields) and RUN/capsules.xdmf, a temporal
+// collection of all steps rewritten atomically after each one, so it always
+// describes complete files only.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "capsflow/core/vec3.hpp"
+
+namespace capsflow::io {
+
+struct SurfaceSnapshot {
+  std::string name;                            // HDF5 group, e.g. "capsule_0"
+  std::vector<Vec3> points;                    // [a]
+  std::vector<std::array<int, 3>> triangles;   // counter-clockwise from outside
+  std::vector<std::pair<std::string, std::vector<double>>> vertex_scalars;  // one value per point
+  std::vector<std::pair<std::string, std::vector<Vec3>>> vertex_vectors;    // one vector per point
+};
+
+class MembraneSeries {
+ public:
+  explicit MembraneSeries(std::filesystem::path run_dir);
+  // Writes capsules/step_<step>.h5 and rewrites capsules.xdmf.
+  void write(long step, double t, const std::vector<SurfaceSnapshot>& capsules);
+  const std::filesystem::path& xdmf_path() const { return xdmf_; }
+
+ private:
+  struct Entry {
+    long step;
+    double t;
+    std::string file;  // relative to the run directory
+    struct Capsule {
+      std::string name;
+      std::size_t points, triangles;
+      std::vector<std::string> scalars, vectors;
+    };
+    std::vector<Capsule> capsules;
+  };
+  std::string xdmf() const;
+
+  std::filesystem::path dir_, xdmf_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace capsflow::io
