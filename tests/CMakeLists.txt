@@ -44,3 +44,4 @@ capsflow_test(test_taylor_deformation LABEL unit SOURCES analysis/taylor_deforma
 capsflow_test(test_simulation LABEL unit SOURCES sim/simulation_test.cpp LIBS capsflow_sim)
 capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow_sim)
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
+capsflow_test(test_checkpoint LABEL unit SOURCES io/checkpoint_test.cpp LIBS capsflow_io)

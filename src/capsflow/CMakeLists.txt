@@ -10,7 +10,7 @@ add_library(capsflow_config STATIC
 target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
 add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
-  io/hdf5_file.cpp io/membrane_series.cpp)
+  io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5)
 
 add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp)
