@@ -149,6 +149,9 @@ CapsuleRunResult run_capsules(const config::Config& cfg, const io::RunDirectory&
     progress.update(s.steps(), s.time());
   }
   progress.finish(s.steps(), s.time());
+  if (s.variable_viscosity())
+    log.write(fmt::format("variable viscosity: GMRES iterations per step max {}, mean {:.2f} ({} steps)",
+                          s.max_krylov_iterations(), s.mean_krylov_iterations(), s.steps()));
   return progress_out;
 }
 

@@ -31,6 +31,6 @@ add_subdirectory(fluid)
 add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
 
-add_library(capsflow_sim STATIC sim/capsule.cpp sim/simulation.cpp)
+add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)

@@ -158,9 +158,14 @@ TEST_F(Cli, FailedRunsLeaveASummary) {
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_OUTPUT_HAS(r, "unstable");
   EXPECT_NE(read(out / "summary.json").find("\"status\": \"failed\""), std::string::npos);
-  auto lam = capsflow("run --out " + (dir / "lam").string() + " --set capsule[0].viscosity_ratio=2.0");
-  EXPECT_EQ(lam.code, 5);
-  EXPECT_OUTPUT_HAS(lam, "indicator");
+}
+
+TEST_F(Cli, ViscosityRatioRunsAndLogsKrylovIterations) {
+  const fs::path out = dir / "lam";
+  auto lam = capsflow("run --out " + out.string() + " --set capsule[0].viscosity_ratio=2.0 --set grid.cells=[32,32,32]"
+                      " --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=3 --set time.t_end=0.1");
+  EXPECT_EQ(lam.code, 0) << lam.output;
+  EXPECT_NE(read(out / "log.txt").find("GMRES iterations per step max"), std::string::npos);
 }
 
 TEST_F(Cli, ResumeFailsClearly) {

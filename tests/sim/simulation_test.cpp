@@ -1,7 +1,10 @@
 // The coupled simulation. Catches: capsules not carried by the flow, volume
 // drift, an unstable default time step, instabilities that produce NaNs
 // instead of an error, runs that are not reproducible, and (regression guard)
-// a change of D after a fixed time.
+// a change of D after a fixed time; for viscosity ratio lambda != 1 (the
+// indicator-field coupling): a lambda that has no effect or the wrong effect
+// on D and theta, volume drift with variable viscosity, a time-step estimate
+// that ignores lambda < 1, and Krylov counts that are not reported.
 #include "capsflow/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -79,9 +82,53 @@ TEST(Simulation, InstabilityIsAnErrorNotNaN) {
   }
 }
 
-TEST(Simulation, RefusesWhatItCannotDoYet) {
-  EXPECT_THROW(sim::Simulation(small_case({"capsule[0].viscosity_ratio=2.0"}), 1), UnsupportedError);
+TEST(Simulation, RefusesACapsuleAtTheWall) {
   // A capsule 0.4 a from a wall with h = 0.25: the kernel would reach through it.
   sim::Simulation near(small_case({"capsule[0].center=[0.0, 2.6, 0.0]"}), 1);
   EXPECT_THROW(near.step(), NumericalError);
+}
+
+TEST(Simulation, TimeStepEstimateShrinksForALessViscousInside) {
+  // (1 + lambda)/2 = 0.6 for lambda = 0.2; lambda = 5 keeps the lambda = 1 limits (conservative).
+  const auto lo = sim::stable_time_step(small_case({"capsule[0].viscosity_ratio=0.2"}), {});
+  const auto hi = sim::stable_time_step(small_case({"capsule[0].viscosity_ratio=5.0"}), {});
+  EXPECT_DOUBLE_EQ(lo.elastic, 0.6 * 0.3 * 0.25);
+  EXPECT_DOUBLE_EQ(lo.bending, 0.6 * 0.25 * 0.25 * 0.25 / 0.1);
+  EXPECT_DOUBLE_EQ(hi.elastic, 0.3 * 0.25);
+}
+
+TEST(Simulation, AMoreViscousCapsuleDeformsLessAndTiltsLess) {
+  // Known trend at early times (Ramanujan & Pozrikidis 1998; Foessel et al. 2011): at lambda = 5
+  // the capsule's inside resists the straining, so D grows more slowly, and the rotation of the
+  // inside brings the long axis closer to the flow direction (smaller theta) than at lambda = 1.
+  const auto one = run(small_case());
+  sim::Simulation five(small_case({"capsule[0].viscosity_ratio=5.0"}), 2);
+  while (five.steps() < five.total_steps()) five.step();
+  const auto r1 = one.capsule_rows()[0].shape, r5 = five.capsule_rows()[0].shape;
+  const double drift = std::abs(r5.volume / five.initial_volumes()[0] - 1);
+  std::printf("t = 1: lambda = 1: D = %.5f theta = %.5f; lambda = 5: D = %.5f theta = %.5f, volume drift %.3e, "
+              "GMRES iterations max %d mean %.2f\n",
+              r1.D, r1.theta, r5.D, r5.theta, drift, five.max_krylov_iterations(), five.mean_krylov_iterations());
+  EXPECT_LT(r5.D, r1.D);
+  EXPECT_LT(r5.theta, r1.theta);
+  EXPECT_LT(drift, 1e-3);
+  EXPECT_TRUE(five.variable_viscosity());
+  EXPECT_GT(five.last_krylov_iterations(), 0);
+  EXPECT_GE(five.max_krylov_iterations(), five.last_krylov_iterations());
+  // mu inside reaches lambda, mu far outside stays 1.
+  EXPECT_NEAR(five.viscosity().max(), 5.0, 1e-9);
+  EXPECT_NEAR(five.viscosity().min(), 1.0, 1e-9);
+  EXPECT_FALSE(one.variable_viscosity());
+  EXPECT_EQ(one.max_krylov_iterations(), 0);
+}
+
+TEST(Simulation, ALessViscousCapsuleRuns) {
+  sim::Simulation s(small_case({"capsule[0].viscosity_ratio=0.2", "time.t_end=0.25"}), 2);
+  while (s.steps() < s.total_steps()) s.step();
+  const auto r = s.capsule_rows()[0].shape;
+  std::printf("lambda = 0.2, t = 0.25: D = %.5f, %ld steps, GMRES iterations max %d mean %.2f\n", r.D, s.steps(),
+              s.max_krylov_iterations(), s.mean_krylov_iterations());
+  EXPECT_TRUE(std::isfinite(r.D));
+  EXPECT_LT(std::abs(r.volume / s.initial_volumes()[0] - 1), 1e-3);
+  EXPECT_NEAR(s.viscosity().min(), 0.2, 1e-9);
 }

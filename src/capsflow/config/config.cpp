@@ -92,6 +92,9 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.flow.initial = parse_enum(rd.get<std::string>("flow", "initial"), initial_flow_names);
   cfg.flow.body_force = rd.get<Real3>("flow", "body_force");
   cfg.solver.fft_planning = parse_enum(rd.get<std::string>("solver", "fft_planning"), fft_planning_names);
+  cfg.solver.krylov_tolerance = rd.get<double>("solver", "krylov_tolerance");
+  cfg.solver.krylov_max_iterations = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_max_iterations"));
+  cfg.solver.krylov_restart = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_restart"));
   cfg.time.t_end = rd.get<double>("time", "t_end");
   if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
   cfg.output.every = rd.get<std::int64_t>("output", "every");

@@ -62,6 +62,9 @@ struct FlowConfig {
 
 struct SolverConfig {
   FftPlanning fft_planning;
+  double krylov_tolerance = 1e-8;   // GMRES relative preconditioned residual (viscosity_ratio != 1)
+  int krylov_max_iterations = 200;  // GMRES iterations per solve
+  int krylov_restart = 20;          // GMRES restart length
 };
 
 struct TimeConfig {

@@ -67,7 +67,15 @@ std::vector<SectionSpec> make_schema() {
   s.push_back({"solver", false, "Numerical options of the fluid solver.",
                {{"fft_planning", Kind::choice, "", "FFTW planning: estimate (reproducible across processes) or measure (faster transforms, slower start).",
                  Value{std::string("estimate")}, {}, {"estimate", "measure"}, std::nullopt, false, "",
-                 "measure plans can differ between processes, so a resumed run is bitwise identical only with estimate."}}});
+                 "measure plans can differ between processes, so a resumed run is bitwise identical only with estimate."},
+                {"krylov_tolerance", Kind::real, "1",
+                 "GMRES tolerance of the variable-viscosity solve (capsules with viscosity_ratio != 1), relative preconditioned residual.",
+                 Value{1e-8}, positive(), {}, std::nullopt, false, "",
+                 "Unused when every capsule has viscosity_ratio = 1. A step whose solve does not reach it stops the run (exit code of a numerical error)."},
+                {"krylov_max_iterations", Kind::integer, "", "Most GMRES iterations (each one constant-viscosity solve) per variable-viscosity solve.",
+                 Value{std::int64_t{200}}, Range{1.0, std::nullopt, false, false}, {}, std::nullopt, false, "", ""},
+                {"krylov_restart", Kind::integer, "", "GMRES restart length: Krylov vectors kept (memory: restart + 4 velocity fields).",
+                 Value{std::int64_t{20}}, Range{1.0, std::nullopt, false, false}, {}, std::nullopt, false, "", ""}}});
 
   s.push_back({"time", false, "Time stepping. Time is measured in units of 1/shear rate.",
                {{"t_end", Kind::real, "1/shear rate", "Simulated time at which the run stops.", Value{10.0},

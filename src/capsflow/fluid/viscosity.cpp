@@ -25,8 +25,14 @@ ViscosityField::ViscosityField(const Grid& g)
       yz(g.size(Location::y_face), 1.0) {}
 
 ViscosityField ViscosityField::from_indicator(const Grid& g, const RealArray& ind, double lambda) {
-  if (!(lambda > 0)) throw ConfigError("viscosity ratio must be positive, got " + std::to_string(lambda));
   ViscosityField m(g);
+  m.assign_indicator(g, ind, lambda);
+  return m;
+}
+
+void ViscosityField::assign_indicator(const Grid& g, const RealArray& ind, double lambda) {
+  if (!(lambda > 0)) throw ConfigError("viscosity ratio must be positive, got " + std::to_string(lambda));
+  ViscosityField& m = *this;
   for (std::size_t q = 0; q < m.centre.size(); ++q) m.centre[q] = 1.0 + (lambda - 1.0) * ind[q];
   const RealArray& c = m.centre;
   for (int j = 0; j <= g.ny; ++j)
@@ -49,7 +55,6 @@ ViscosityField ViscosityField::from_indicator(const Grid& g, const RealArray& in
           m.xz[q] = 0.25 * (c[q] + c[g.index(j, dn(i, g.nx), k)] + c[g.index(j, i, dn(k, g.nz))] +
                             c[g.index(j, dn(i, g.nx), dn(k, g.nz))]);
       }
-  return m;
 }
 
 ViscosityField ViscosityField::from_function(const Grid& g, const std::function<double(double, double, double)>& mu) {

@@ -30,6 +30,8 @@ struct ViscosityField {
   ViscosityField() = default;
   explicit ViscosityField(const Grid& g);  // mu = 1 everywhere
   static ViscosityField from_indicator(const Grid& g, const RealArray& indicator_centres, double lambda);
+  // The same in place, into a field already sized for g (no allocation: for the time loop).
+  void assign_indicator(const Grid& g, const RealArray& indicator_centres, double lambda);
   static ViscosityField from_function(const Grid& g, const std::function<double(double, double, double)>& mu);
   double min() const;
   double max() const;

@@ -7,6 +7,7 @@
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/ib/transfer.hpp"
+#include "capsflow/sim/face_lattices.hpp"
 #include "capsflow/subdivision/surface_geometry.hpp"
 
 namespace capsflow::sim {
@@ -19,16 +20,8 @@ fluid::Grid make_grid(const config::Config& cfg) {
   return fluid::Grid(static_cast<int>(N[0]), static_cast<int>(N[1]), static_cast<int>(N[2]), L[0], L[1], L[2]);
 }
 
-// The face grids as the immersed boundary sees them (fluid/grid.hpp has the
-// positions). The y-faces skip the two wall levels, where v = 0 is imposed:
-// a kernel that would touch them is a kernel reaching into a wall.
-void make_lattices(const fluid::Grid& g, ib::Lattice (&L)[3]) {
-  const ib::Axis x_face{g.nx, -g.lx / 2, g.hx, true}, x_mid{g.nx, -g.lx / 2 + g.hx / 2, g.hx, true};
-  const ib::Axis z_face{g.nz, -g.lz / 2, g.hz, true}, z_mid{g.nz, -g.lz / 2 + g.hz / 2, g.hz, true};
-  const ib::Axis y_mid{g.ny, -g.ly / 2 + g.hy / 2, g.hy, false}, y_inner{g.ny - 1, -g.ly / 2 + g.hy, g.hy, false};
-  L[0] = {x_face, y_mid, z_mid};
-  L[1] = {x_mid, y_inner, z_mid};
-  L[2] = {x_mid, y_mid, z_face};
+fluid::Planning planning_of(const config::Config& cfg) {
+  return cfg.solver.fft_planning == config::FftPlanning::measure ? fluid::Planning::measure : fluid::Planning::estimate;
 }
 
 }  // namespace
@@ -40,44 +33,56 @@ StepEstimate stable_time_step(const config::Config& cfg, const std::vector<Capsu
   e.dx = h;
   e.elastic = e.bending = 1e300;
   for (const auto& c : cfg.capsules) {
-    e.elastic = std::min(e.elastic, c.Ca() * h);
+    const double slow = std::min(1.0, 0.5 * (1.0 + c.viscosity_ratio));  // (1 + lambda)/2, never above 1
+    e.elastic = std::min(e.elastic, slow * c.Ca() * h);
     const double kappa_B = c.bending / c.G;  // in mu shear rate a^3 (membrane/model.hpp)
-    if (kappa_B > 0) e.bending = std::min(e.bending, h * h * h / kappa_B);
+    if (kappa_B > 0) e.bending = std::min(e.bending, slow * h * h * h / kappa_B);
   }
   e.advective = 0.25 * h / (0.5 * cfg.domain.size[1]);
   e.dt = std::min({e.elastic, e.bending, e.advective, cfg.time.t_end});
   return e;
 }
 
-Simulation::Simulation(const config::Config& cfg, int threads) : cfg_(cfg), grid_(make_grid(cfg)), f_(grid_) {
-  for (const auto& c : cfg.capsules)
-    if (c.viscosity_ratio != 1.0)
-      throw UnsupportedError(fmt::format(
-          "viscosity_ratio = {}: capsules with an inner viscosity different from the outer one need the "
-          "indicator field, which is not in this build (the fluid's variable-viscosity solver is)",
-          c.viscosity_ratio));
+Simulation::Simulation(const config::Config& cfg, int threads)
+    : cfg_(cfg), grid_(make_grid(cfg)), f_(grid_), mu_(grid_) {
   std::size_t largest = 0;
   for (const auto& c : cfg.capsules) {
     capsules_.push_back(make_capsule(c));
     largest = std::max(largest, capsules_.back().x.size());
     marker_names_.push_back(fmt::format("capsule {} control point", capsules_.size() - 1));
+    quadrature_names_.push_back(fmt::format("capsule {} quadrature point", capsules_.size() - 1));
   }
   values_.resize(largest);
   component_.resize(largest);
-  make_lattices(grid_, lattice_);
+  make_face_lattices(grid_, lattice_);
   estimate_ = stable_time_step(cfg, capsules_);
   const double dt0 = cfg.time.dt.value_or(estimate_.dt);
   total_steps_ = std::max(1L, static_cast<long>(std::ceil(cfg.time.t_end / dt0 - 1e-9)));
   dt_ = cfg.time.t_end / static_cast<double>(total_steps_);
-  const auto planning = cfg.solver.fft_planning == config::FftPlanning::measure ? fluid::Planning::measure : fluid::Planning::estimate;
+  const auto planning = planning_of(cfg);
+  double mu_min = 1, mu_max = 1;
+  for (const auto& c : capsules_) {
+    mu_min = std::min(mu_min, c.viscosity_ratio);
+    mu_max = std::max(mu_max, c.viscosity_ratio);
+  }
+  const bool variable = mu_min != 1.0 || mu_max != 1.0;
+  const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
+  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart};
   if (cfg.flow.Re > 0) {
     ns_ = std::make_unique<fluid::NavierStokes>(grid_, cfg.flow.Re, dt_, threads, planning);
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
     else ns_->set_shear();
+    if (variable) ns_->enable_variable_viscosity(mu0, krylov);
   } else {
-    stokes_ = std::make_unique<fluid::StokesSolver>(grid_, fluid::StokesCoefficients{0.0, 1.0}, threads, planning);
+    if (variable) variable_stokes_ = std::make_unique<fluid::VariableViscositySolver>(grid_, 0.0, 1.0, mu0, krylov, threads, planning);
+    else stokes_ = std::make_unique<fluid::StokesSolver>(grid_, fluid::StokesCoefficients{0.0, 1.0}, threads, planning);
     stokes_flow_ = fluid::FlowField(grid_);
     fluid::set_shear(grid_, stokes_flow_);
+  }
+  if (variable) {
+    indicator_ = std::make_unique<IndicatorBuilder>(grid_, threads, planning);
+    indicator_field_.assign(grid_.size(fluid::Location::centre), 0.0);
+    viscosity_excess_.assign(grid_.size(fluid::Location::centre), 0.0);
   }
   for (const auto& c : capsules_) {
     std::vector<subdivision::SurfaceJet> jets;
@@ -104,6 +109,37 @@ void Simulation::spread_forces() {
   }
 }
 
+// mu = 1 + sum_c (lambda_c - 1) I_c (Le & Tan 2014 eq. 2.7, one indicator per capsule). Each I_c
+// is clipped to [0, 1]: the discrete indicator over- and undershoots by up to 0.3 % next to the
+// surface (sim/indicator.hpp), which would put mu slightly outside [min(1, lambda), max(1, lambda)],
+// the range of the two fluids and the range the GMRES preconditioner viscosity was chosen for.
+// The clip changes the integral of mu - 1 by a few 1e-3 relative (tests/sim/indicator_test.cpp).
+void Simulation::build_viscosity() {
+  std::fill(viscosity_excess_.begin(), viscosity_excess_.end(), 0.0);
+  for (std::size_t c = 0; c < capsules_.size(); ++c) {
+    const Capsule& cap = capsules_[c];
+    if (cap.viscosity_ratio == 1.0) continue;
+    indicator_->compute(*cap.stencils, cap.x, indicator_field_, quadrature_names_[c]);
+    const double excess = cap.viscosity_ratio - 1.0;
+    for (std::size_t q = 0; q < indicator_field_.size(); ++q)
+      viscosity_excess_[q] += excess * std::clamp(indicator_field_[q], 0.0, 1.0);
+  }
+  mu_.assign_indicator(grid_, viscosity_excess_, 2.0);  // 1 + (2 - 1) * excess
+}
+
+void Simulation::solve_fluid() {
+  if (!indicator_) {
+    if (ns_) ns_->step(f_);
+    else stokes_->solve(f_, stokes_flow_);
+    return;
+  }
+  build_viscosity();
+  const fluid::KrylovReport r = ns_ ? ns_->step(f_, mu_) : variable_stokes_->solve(mu_, f_, stokes_flow_);
+  krylov_last_ = r.iterations;
+  krylov_max_ = std::max(krylov_max_, r.iterations);
+  krylov_total_ += r.iterations;
+}
+
 void Simulation::interpolate_velocities() {
   const auto& u = flow().u;
   const double* source[3] = {u.x.data(), u.y.data() + grid_.plane(), u.z.data()};
@@ -118,8 +154,7 @@ void Simulation::interpolate_velocities() {
 
 void Simulation::step() {
   spread_forces();
-  if (ns_) ns_->step(f_);
-  else stokes_->solve(f_, stokes_flow_);
+  solve_fluid();
   interpolate_velocities();
   const double h = std::min({grid_.hx, grid_.hy, grid_.hz});
   for (std::size_t c = 0; c < capsules_.size(); ++c) {

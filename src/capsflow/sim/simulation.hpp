@@ -5,7 +5,11 @@
 // One step (explicit, second order for Stokes flow):
 //   1. membrane forces F_I at the control points X^n of every capsule;
 //   2. spread F onto the three face grids (ib::spread);
-//   3. fluid: one steady Stokes solve (Re = 0) or one Navier-Stokes step (Re > 0);
+//   2b. when a capsule has viscosity ratio lambda != 1: the viscosity
+//       mu = 1 + sum_c (lambda_c - 1) I_c from the indicators of the surfaces
+//       X^n (sim/indicator.hpp; each I_c clipped to [0, 1], see simulation.cpp);
+//   3. fluid: one steady Stokes solve (Re = 0) or one Navier-Stokes step (Re > 0),
+//      with mu by preconditioned GMRES (fluid/viscosity.hpp) when 2b applies;
 //   4. interpolate the velocity at the control points, U^n;
 //   5. X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1})  (Adams-Bashforth 2; Euler on the first step).
 // The control points are the Lagrangian markers (method notes 10). A step
@@ -21,7 +25,9 @@
 #include "capsflow/fluid/navier_stokes.hpp"
 #include "capsflow/fluid/stokes.hpp"
 #include "capsflow/ib/lattice.hpp"
+#include "capsflow/fluid/viscosity.hpp"
 #include "capsflow/sim/capsule.hpp"
+#include "capsflow/sim/indicator.hpp"
 
 namespace capsflow::sim {
 
@@ -35,6 +41,10 @@ namespace capsflow::sim {
 // the grid, so h, not the mesh edge, sets the limits. The factors were set by
 // experiment: at 32^3 and 64^3 with 1280 and 5120 elements, runs stay stable
 // at twice the elastic and bending limits (docs/coupling.md).
+// Viscosity ratio lambda: a membrane mode of wavelength ~h relaxes on the time
+// (1 + lambda)/2 mu h / G_s (both fluids resist it), so for lambda < 1 the
+// elastic and bending limits shrink by (1 + lambda)/2; for lambda > 1 they are
+// kept as at lambda = 1 (longer limits would be allowed; we stay conservative).
 struct StepEstimate {
   double dt, elastic, bending, advective, dx;
 };
@@ -65,8 +75,19 @@ class Simulation {
   // Volume of each capsule's limit surface at t = 0 [a^3].
   const std::vector<double>& initial_volumes() const { return initial_volume_; }
 
+  // Variable viscosity (some capsule has lambda != 1): GMRES iterations of the last step's
+  // solve, and the largest and mean over all steps so far (all 0 at lambda = 1 everywhere).
+  bool variable_viscosity() const { return indicator_ != nullptr; }
+  int last_krylov_iterations() const { return krylov_last_; }
+  int max_krylov_iterations() const { return krylov_max_; }
+  double mean_krylov_iterations() const { return steps_ > 0 ? static_cast<double>(krylov_total_) / steps_ : 0.0; }
+  // The viscosity of the last step (mu = 1 everywhere before the first, or at lambda = 1).
+  const fluid::ViscosityField& viscosity() const { return mu_; }
+
  private:
   void spread_forces();
+  void build_viscosity();
+  void solve_fluid();
   void interpolate_velocities();
 
   config::Config cfg_;
@@ -75,10 +96,17 @@ class Simulation {
   std::unique_ptr<fluid::NavierStokes> ns_;
   fluid::StaggeredVector f_;
   fluid::FlowField stokes_flow_;
+  std::unique_ptr<fluid::VariableViscositySolver> variable_stokes_;  // Re = 0 and lambda != 1
+  std::unique_ptr<IndicatorBuilder> indicator_;                       // only when lambda != 1
+  fluid::RealArray indicator_field_, viscosity_excess_;               // I_c; sum_c (lambda_c - 1) I_c
+  fluid::ViscosityField mu_;
+  int krylov_last_ = 0, krylov_max_ = 0;
+  long krylov_total_ = 0;
   ib::Lattice lattice_[3];
   std::vector<Capsule> capsules_;
   std::vector<double> values_, component_;  // scratch, sized once
   std::vector<std::string> marker_names_;   // "capsule c control point", for error messages
+  std::vector<std::string> quadrature_names_;  // "capsule c quadrature point" (indicator)
   mutable std::vector<subdivision::SurfaceJet> jets_;  // scratch for diagnostics
   std::vector<double> initial_volume_;
   StepEstimate estimate_{};

@@ -1,0 +1,52 @@
+#pragma once
+// The indicator field of one capsule at the cell centres: I = 1 inside, 0 outside, smoothed over
+// the width of the immersed-boundary kernel (front tracking, Tryggvason et al. 2001; Le & Tan 2014
+// sec. 2.4). For the inside Omega with outward normal n, Grad I = -n delta_S, so
+//   Lap_h I = -Div_h G,   G = sum_q n_q dA_q D_h(x - x_q),
+// with G spread by the force kernel onto the three face grids from the limit-surface quadrature
+// points (n dA = w_q a1 x a2, subdivision/stencils.hpp) and Lap_h inverted by fluid::NeumannPoisson
+// (x, z periodic, dI/dy = 0 at the walls). G vanishes on the wall faces, so sum(Div_h G) = 0 and
+// the Neumann problem is solvable. The free constant is fixed by I = 0 on the two cell levels next
+// to the walls (their mean is subtracted): capsules stay at least a kernel half-width (2h) from
+// the walls, so those cells are outside every capsule.
+//
+// Accuracy (tests/sim/indicator_test.cpp, box 8a, 32^3 and 64^3): the sum of I h^3 is the
+// limit-surface volume to round-off for the sphere (it equals (1/3) sum x_q . n_q dA_q, since the
+// kernel reproduces linear functions) and to 2.3e-4 for the biconcave cell; I is within 1e-3 of 1
+// at a sphere's centre and below 3.2e-3 in magnitude beyond 2h outside. The raw I over- and
+// undershoots by up to 0.3 % next to the surface (G is not exactly a discrete gradient), which
+// the caller may clip (sim/simulation.cpp does).
+// All buffers are allocated in the constructor; compute() allocates nothing after its first call
+// for a given surface (the jet and point scratch keep their capacity).
+#include <string>
+#include <vector>
+
+#include "capsflow/core/vec3.hpp"
+#include "capsflow/fluid/grid.hpp"
+#include "capsflow/fluid/poisson.hpp"
+#include "capsflow/ib/lattice.hpp"
+#include "capsflow/subdivision/stencils.hpp"
+
+namespace capsflow::sim {
+
+class IndicatorBuilder {
+ public:
+  IndicatorBuilder(const fluid::Grid& grid, int threads = 1, fluid::Planning planning = fluid::Planning::estimate);
+
+  // I (a centre field, sized by the caller) of the limit surface with control points x.
+  // `what` names the markers in the error thrown when a kernel would reach into a wall.
+  void compute(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& x, fluid::RealArray& I,
+               const std::string& what = "capsule quadrature point");
+
+ private:
+  fluid::Grid grid_;
+  ib::Lattice lattice_[3];
+  fluid::NeumannPoisson poisson_;
+  fluid::StaggeredVector g_;  // area-weighted normals spread to the faces [1/a]
+  fluid::RealArray div_;      // -Div_h G at the centres [1/a^2]
+  std::vector<subdivision::SurfaceJet> jets_;
+  std::vector<Vec3> points_;
+  std::vector<double> values_;
+};
+
+}  // namespace capsflow::sim
