@@ -132,3 +132,17 @@ TEST(Simulation, ALessViscousCapsuleRuns) {
   EXPECT_LT(std::abs(r.volume / s.initial_volumes()[0] - 1), 1e-3);
   EXPECT_NEAR(s.viscosity().min(), 0.2, 1e-9);
 }
+
+TEST(Simulation, NavierStokesWithAViscosityRatioIsReproducible) {
+  // Re > 0 takes NavierStokes::step(f, mu); two runs must agree bit for bit (fixed thread count).
+  const auto cfg = small_case({"capsule[0].viscosity_ratio=2.0", "flow.Re=0.01", "time.t_end=0.125"});
+  const auto a = run(cfg);
+  const auto b = run(cfg);
+  const auto& xa = a.capsules()[0].x;
+  const auto& xb = b.capsules()[0].x;
+  EXPECT_EQ(std::memcmp(xa.data(), xb.data(), xa.size() * sizeof(Vec3)), 0);
+  EXPECT_GT(a.max_krylov_iterations(), 0);
+  EXPECT_TRUE(std::isfinite(a.capsule_rows()[0].shape.D));
+  std::printf("Re = 0.01, lambda = 2: %ld steps, GMRES iterations max %d mean %.2f\n", a.steps(),
+              a.max_krylov_iterations(), a.mean_krylov_iterations());
+}
