@@ -12,7 +12,8 @@
 //
 // Accuracy (tests/sim/indicator_test.cpp, box 8a, 32^3 and 64^3): the sum of I h^3 is the
 // limit-surface volume to round-off for the sphere (it equals (1/3) sum x_q . n_q dA_q, since the
-// kernel reproduces linear functions) and to 2.3e-4 for the biconcave cell; I is within 1e-3 of 1
+// kernel reproduces linear functions) and to 2.3e-4 for the biconcave cell at 1280 elements
+// (5.4e-5 at 5120: a surface-quadrature effect, the same at both grids); I is within 1e-3 of 1
 // at a sphere's centre and below 3.2e-3 in magnitude beyond 2h outside. The raw I over- and
 // undershoots by up to 0.3 % next to the surface (G is not exactly a discrete gradient), which
 // the caller may clip (sim/simulation.cpp does).
