@@ -1,0 +1,26 @@
+#pragma once
+// Pictures of the membranes: per output step, every capsule's control
+// points with the limit surface's mean curvature H at the vertices (1/R on a
+// sphere), the nodal forces and their magnitude, written as an HDF5 + XDMF
+// series that ParaView opens (io::MembraneSeries).
+#include <memory>
+#include <vector>
+
+#include "capsflow/io/membrane_series.hpp"
+#include "capsflow/mesh/tri_mesh.hpp"
+#include "capsflow/sim/capsule.hpp"
+
+namespace capsflow::sim {
+
+class MembraneOutput {
+ public:
+  MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules);
+  void write(long step, double t, const std::vector<Capsule>& capsules);
+  const std::filesystem::path& xdmf() const { return series_.xdmf_path(); }
+
+ private:
+  io::MembraneSeries series_;
+  std::vector<std::unique_ptr<mesh::Topology>> topology_;  // per capsule, built once
+};
+
+}  // namespace capsflow::sim
