@@ -53,7 +53,10 @@ int dispatch(int argc, const char* const* argv) {
   std::vector<std::string> resume_sets;
   auto* resume = app.add_subcommand("resume", "Continue a run from its latest checkpoint");
   resume->add_option("RUN_DIR", resume_dir, "Run directory")->required();
-  add_set_option(resume, resume_sets);
+  add_set_option(resume, resume_sets)->description("Extend the run: --set time.t_end=T (nothing else may change)");
+  std::optional<int> resume_threads;
+  resume->add_option("-t,--threads", resume_threads, "OpenMP threads (the same count as before gives bitwise the same run)")
+      ->check(CLI::Range(1, 4096));
 
   app.add_subcommand("info", "Version, git revision, compiler, libraries, threads");
 
@@ -113,7 +116,7 @@ int dispatch(int argc, const char* const* argv) {
     run_opt.command_line = joined_command_line(argc, argv);
     return run_case(run_opt);
   }
-  if (resume->parsed()) return resume_run(resume_dir, resume_sets);
+  if (resume->parsed()) return resume_run(resume_dir, resume_sets, resume_threads);
   if (material->parsed()) {
     std::cout << format_material(mat, material_test(mat), mat_json);
     return 0;

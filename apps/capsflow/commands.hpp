@@ -18,7 +18,8 @@ struct RunOptions {
 };
 
 int run_case(const RunOptions& options);
-int resume_run(const std::filesystem::path& run_dir, const std::vector<std::string>& overrides);
+int resume_run(const std::filesystem::path& run_dir, const std::vector<std::string>& overrides,
+               std::optional<int> threads = std::nullopt);
 std::string info_text();
 // Resolved configuration (file or built-in default) as TOML, after validation.
 std::string show_config(const std::optional<std::filesystem::path>& config, const std::vector<std::string>& overrides);

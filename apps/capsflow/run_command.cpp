@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
@@ -12,6 +13,8 @@
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/fluid/pure_fluid.hpp"
+#include "capsflow/io/checkpoint.hpp"
+#include "capsflow/sim/membrane_output.hpp"
 #include "capsflow/sim/simulation.hpp"
 #include "capsflow/io/progress.hpp"
 #include "capsflow/io/json_writer.hpp"
@@ -120,18 +123,42 @@ std::vector<io::JsonObject> capsule_summaries(const sim::Simulation& s, const st
   return out;
 }
 
-// A case with capsules: the coupled time loop; writes capsules.csv and fluid.csv row by row.
-CapsuleRunResult run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, int threads,
-                              CapsuleRunResult& progress_out) {
-  sim::Simulation s(cfg, threads);
+// Keeps the header and the rows up to time t of a time series (a resumed
+// run continues after its checkpoint; rows written after it are redone).
+void truncate_series(const fs::path& file, double t) {
+  std::ifstream in(file);
+  if (!in) throw IoError(fmt::format("cannot read '{}' to continue it", file.string()));
+  std::string kept, line;
+  std::getline(in, line);
+  kept = line + '\n';
+  while (std::getline(in, line))
+    if (!line.empty() && std::strtod(line.c_str(), nullptr) <= t) kept += line + '\n';
+  in.close();
+  io::write_file_atomic(file, kept);
+}
+
+// The coupled time loop from the simulation's current state to its last step:
+// time series row by row, membrane snapshots, checkpoints by steps and by the
+// clock, and a final checkpoint. `resumed`: continue existing files.
+void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, sim::Simulation& s,
+                  bool resumed, CapsuleRunResult& progress_out) {
   const auto& e = s.estimate();
   log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}), dx = {:.4g}",
                         s.dt(), s.total_steps(), e.dt, e.elastic, e.bending, e.advective, e.dx));
-  std::ofstream caps(dir.file("capsules.csv")), fl(dir.file("fluid.csv"));
+  if (resumed) {
+    truncate_series(dir.file("capsules.csv"), s.time());
+    truncate_series(dir.file("fluid.csv"), s.time());
+  }
+  const auto mode = resumed ? std::ios::app : std::ios::trunc;
+  std::ofstream caps(dir.file("capsules.csv"), std::ios::out | mode), fl(dir.file("fluid.csv"), std::ios::out | mode);
   if (!caps || !fl) throw IoError(fmt::format("cannot write the time series in '{}'", dir.path().string()));
-  caps << capsule_csv_header() << '\n';
-  fl << fluid::fluid_csv_header() << '\n';
-  io::Progress progress(0.0, cfg.time.t_end, 0, std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
+  if (!resumed) {
+    caps << capsule_csv_header() << '\n';
+    fl << fluid::fluid_csv_header() << '\n';
+  }
+  sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? s.steps() : -1);
+  const std::string fingerprint = cfg.resolved.continuation_fingerprint();
+  io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
     const auto rows = s.capsule_rows();
     for (std::size_t c = 0; c < rows.size(); ++c) caps << capsule_csv_row(s.time(), c, rows[c]) << '\n';
@@ -142,17 +169,33 @@ CapsuleRunResult run_capsules(const config::Config& cfg, const io::RunDirectory&
     progress_out.t = s.time();
     progress_out.capsules = capsule_summaries(s, rows);
   };
-  output();
+  const auto checkpoint = [&] {
+    const fs::path f = io::write_checkpoint(dir.path(), s.save_state(fingerprint));
+    log.write(fmt::format("checkpoint {} (step {}, t = {})", f.filename().string(), s.steps(), s.time()));
+  };
+  if (!resumed) {
+    output();
+    if (cfg.output.membranes_every > 0) membranes.write(s.steps(), s.time(), s.capsules());
+  }
+  auto last_checkpoint = std::chrono::steady_clock::now();
   while (s.steps() < s.total_steps()) {
     s.step();
-    if (s.steps() % cfg.output.every == 0 || s.steps() == s.total_steps()) output();
+    const bool last = s.steps() == s.total_steps();
+    if (s.steps() % cfg.output.every == 0 || last) output();
+    if (cfg.output.membranes_every > 0 && (s.steps() % cfg.output.membranes_every == 0 || last))
+      membranes.write(s.steps(), s.time(), s.capsules());
+    const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() / 60.0;
+    if (last || (cfg.checkpoint.every > 0 && s.steps() % cfg.checkpoint.every == 0) ||
+        (cfg.checkpoint.minutes > 0 && minutes >= cfg.checkpoint.minutes)) {
+      checkpoint();
+      last_checkpoint = std::chrono::steady_clock::now();
+    }
     progress.update(s.steps(), s.time());
   }
   progress.finish(s.steps(), s.time());
   if (s.variable_viscosity())
     log.write(fmt::format("variable viscosity: GMRES iterations per step max {}, mean {:.2f} ({} steps)",
                           s.max_krylov_iterations(), s.mean_krylov_iterations(), s.steps()));
-  return progress_out;
 }
 
 }  // namespace
@@ -196,7 +239,8 @@ int run_case(const RunOptions& opt) {
       dir.write_file_atomic("summary.json", summary("finished", cfg, threads, elapsed(), steps, t).dump());
     } else {
       try {
-        run_capsules(cfg, dir, log, threads, last);
+        sim::Simulation simulation(cfg, threads);
+        run_capsules(cfg, dir, log, simulation, false, last);
       } catch (const std::exception&) {
         failed_steps = last.steps;
         throw;
@@ -217,15 +261,48 @@ int run_case(const RunOptions& opt) {
   }
 }
 
-int resume_run(const fs::path& run_dir, const std::vector<std::string>& /*overrides*/) {
+int resume_run(const fs::path& run_dir, const std::vector<std::string>& overrides, std::optional<int> threads_opt) {
+  const auto wall_start = std::chrono::steady_clock::now();
   const auto dir = io::RunDirectory::open(run_dir);
-  const fs::path ckpt = dir.file("checkpoint");
-  std::error_code ec;
-  if (!fs::is_directory(ckpt) || fs::is_empty(ckpt, ec))
-    throw IoError(fmt::format("'{}' has no checkpoint to resume from ({} is missing or empty); "
-                              "this build of capsflow does not write checkpoints yet",
-                              run_dir.string(), ckpt.string()));
-  throw UnsupportedError("this build of capsflow cannot read checkpoints yet");
+  for (const auto& o : overrides)
+    if (o.rfind("time.t_end=", 0) != 0)
+      throw ConfigError(fmt::format("--set {}: only time.t_end can change when resuming (to extend the run)", o));
+  const config::Config cfg = config::build(config::load_file(dir.file("config.toml"), overrides));
+  const io::CheckpointRead ck = io::read_latest_checkpoint(dir.path());
+  if (ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint())
+    throw ConfigError(fmt::format("checkpoint {} was written by another configuration than {} (fingerprints {} and {}); "
+                                  "it cannot be resumed under this one",
+                                  ck.file.string(), dir.file("config.toml").string(), ck.checkpoint.fingerprint,
+                                  cfg.resolved.continuation_fingerprint()));
+  if (cfg.capsules.empty()) throw UnsupportedError("resuming a fluid-only run is not supported (it is one solve, or cheap to redo)");
+  const int threads = apply_threads(threads_opt);
+  io::RunLog log(dir.file("log.txt"), false);
+  log.write(fmt::format("resume from {} (step {}, t = {}), {} OpenMP threads", ck.file.filename().string(), ck.checkpoint.step,
+                        ck.checkpoint.t, threads));
+  for (const auto& skipped : ck.skipped) log.write("skipped damaged checkpoint: " + skipped);
+  if (!overrides.empty()) io::write_file_atomic(dir.file("config.toml"), cfg.resolved.to_toml());
+  const double dt = ck.checkpoint.array("simulation").at(0);
+  sim::Simulation s(cfg, threads, dt);
+  s.restore_state(ck.checkpoint);
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
+  CapsuleRunResult last;
+  last.steps = s.steps();
+  last.t = s.time();
+  try {
+    run_capsules(cfg, dir, log, s, true, last);
+  } catch (const std::exception& e) {
+    log.write(std::string("failed: ") + e.what());
+    auto j = summary("failed", cfg, threads, elapsed(), last.steps, last.t).set("error", e.what());
+    if (!last.capsules.empty()) j.set("capsules", last.capsules);
+    dir.write_file_atomic("summary.json", j.dump());
+    throw;
+  }
+  log.write(fmt::format("finished: {} steps, t = {}, wall time of this part {:.3f} s", s.steps(), s.time(), elapsed()));
+  auto j = summary("finished", cfg, threads, elapsed(), s.steps(), s.time());
+  if (!last.capsules.empty()) j.set("capsules", last.capsules);
+  dir.write_file_atomic("summary.json", j.dump());
+  std::cout << fmt::format("run directory {} (t = {})\n", dir.path().string(), s.time());
+  return 0;
 }
 
 }  // namespace capsflow::app

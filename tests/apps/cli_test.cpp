@@ -239,3 +239,27 @@ TEST_F(Cli, PureFluidRunWritesFluidCsv) {
   EXPECT_LT(div, 1e-12);
   EXPECT_NE(read(dir / "pois" / "summary.json").find("\"status\": \"finished\""), std::string::npos);
 }
+
+TEST_F(Cli, ResumedRunIsBitwiseIdenticalToAnUninterruptedOne) {
+  // 32 steps in one go, against 16 steps, then resume extended to 32 steps.
+  const std::string common = " --threads 2 --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=3"
+                             " --set time.dt=0.015625 --set output.every=4 --set output.membranes_every=8";
+  ASSERT_EQ(capsflow("run --out " + (dir / "whole").string() + common + " --set time.t_end=0.5").code, 0);
+  ASSERT_EQ(capsflow("run --out " + (dir / "parts").string() + common + " --set time.t_end=0.25").code, 0);
+  EXPECT_TRUE(fs::exists(dir / "parts" / "checkpoint" / "step_000000016.h5"));
+  auto r = capsflow("resume " + (dir / "parts").string() + " --threads 2 --set time.t_end=0.5");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(read(dir / "parts" / "capsules.csv"), read(dir / "whole" / "capsules.csv"));
+  EXPECT_EQ(read(dir / "parts" / "fluid.csv"), read(dir / "whole" / "fluid.csv"));
+  EXPECT_EQ(read(dir / "parts" / "capsules.xdmf"), read(dir / "whole" / "capsules.xdmf"));
+  EXPECT_NE(read(dir / "parts" / "config.toml").find("t_end = 0.5"), std::string::npos);
+  EXPECT_NE(read(dir / "parts" / "summary.json").find("\"steps\": 32"), std::string::npos);
+  // Only t_end may change; a changed configuration is refused.
+  EXPECT_EQ(capsflow("resume " + (dir / "parts").string() + " --set capsule[0].G=0.2").code, 2);
+  std::string cfg = read(dir / "parts" / "config.toml");
+  cfg.replace(cfg.find("G = 0.1"), 7, "G = 0.2");
+  std::ofstream(dir / "parts" / "config.toml") << cfg;
+  auto changed = capsflow("resume " + (dir / "parts").string() + " --set time.t_end=0.75");
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_OUTPUT_HAS(changed, "another configuration");
+}

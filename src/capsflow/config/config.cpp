@@ -98,6 +98,9 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.time.t_end = rd.get<double>("time", "t_end");
   if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
   cfg.output.every = rd.get<std::int64_t>("output", "every");
+  cfg.output.membranes_every = rd.get<std::int64_t>("output", "membranes_every");
+  cfg.checkpoint.every = rd.get<std::int64_t>("checkpoint", "every");
+  cfg.checkpoint.minutes = rd.get<double>("checkpoint", "minutes");
   auto it = r.arrays.find("capsule");
   const int n = it == r.arrays.end() ? 0 : static_cast<int>(it->second.size());
   for (int i = 0; i < n; ++i) cfg.capsules.push_back(read_capsule(rd, i));

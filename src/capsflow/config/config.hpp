@@ -73,7 +73,13 @@ struct TimeConfig {
 };
 
 struct OutputConfig {
-  std::int64_t every;  // steps between time-series rows
+  std::int64_t every;            // steps between time-series rows
+  std::int64_t membranes_every;  // steps between membrane snapshots; 0 = none
+};
+
+struct CheckpointConfig {
+  std::int64_t every;  // steps; 0 = not by steps
+  double minutes;      // wall-clock minutes; 0 = not by the clock
 };
 
 struct CapsuleConfig {
@@ -105,6 +111,7 @@ struct Config {
   SolverConfig solver;
   TimeConfig time;
   OutputConfig output;
+  CheckpointConfig checkpoint;
   std::vector<CapsuleConfig> capsules;
   ResolvedConfig resolved;  // what the typed values came from, with origins
 };

@@ -78,13 +78,24 @@ std::string ResolvedConfig::canonical() const {
   return out;
 }
 
-std::string ResolvedConfig::fingerprint() const {
+namespace {
+std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a offset basis
-  for (unsigned char c : canonical()) {
+  for (unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ull;  // FNV prime
   }
   return fmt::format("{:016x}", h);
+}
+}  // namespace
+
+std::string ResolvedConfig::fingerprint() const { return fnv1a_hex(canonical()); }
+
+std::string ResolvedConfig::continuation_fingerprint() const {
+  std::string text = canonical();
+  const std::size_t at = text.find("time.t_end = ");
+  if (at != std::string::npos) text.erase(at, text.find('\n', at) - at + 1);
+  return fnv1a_hex(text);
 }
 
 namespace {

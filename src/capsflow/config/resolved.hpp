@@ -38,6 +38,9 @@ struct ResolvedConfig {
   // 64-bit FNV-1a hash of canonical(), printed as 16 hex digits; a checkpoint
   // carries it so that it is never resumed under another configuration.
   std::string fingerprint() const;
+  // The fingerprint without time.t_end: what a resumed run must share with
+  // the run it continues (extending t_end is allowed).
+  std::string continuation_fingerprint() const;
 
   bool operator==(const ResolvedConfig& other) const;  // values only, not origins
 };

@@ -86,7 +86,18 @@ std::vector<SectionSpec> make_schema() {
 
   s.push_back({"output", false, "Time-series output; per-output sections (fields, membranes) add to it.",
                {{"every", Kind::integer, "steps", "Steps between two rows of the time series.",
-                 Value{std::int64_t{100}}, closed(1, 1e12), {}, std::nullopt, false, "", ""}}});
+                 Value{std::int64_t{100}}, closed(1, 1e12), {}, std::nullopt, false, "", ""},
+                {"membranes_every", Kind::integer, "steps",
+                 "Steps between two membrane snapshots (HDF5 + capsules.xdmf for ParaView); 0: none.",
+                 Value{std::int64_t{1000}}, closed(0, 1e12), {}, std::nullopt, false, "",
+                 "The first and the last step are written too."}}});
+
+  s.push_back({"checkpoint", false,
+               "Checkpoints in RUN/checkpoint/ (the newest two are kept), from which `capsflow resume` continues bit for bit.",
+               {{"every", Kind::integer, "steps", "Steps between two checkpoints; 0: only by the clock and at the end.",
+                 Value{std::int64_t{0}}, closed(0, 1e12), {}, std::nullopt, false, "", ""},
+                {"minutes", Kind::real, "min", "Wall-clock minutes between two checkpoints; 0: only by steps and at the end.",
+                 Value{30.0}, non_negative(), {}, std::nullopt, false, "", ""}}});
 
   const Condition is_ellipsoid{"shape", "ellipsoid"};
   const Condition is_skalak{"law", "skalak"};

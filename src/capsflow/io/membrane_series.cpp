@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cstdint>
+#include <fstream>
+#include <sstream>
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/io/hdf5_file.hpp"
@@ -10,7 +12,23 @@
 
 namespace capsflow::io {
 
-MembraneSeries::MembraneSeries(std::filesystem::path run_dir) : dir_(std::move(run_dir)), xdmf_(dir_ / "capsules.xdmf") {
+MembraneSeries::MembraneSeries(std::filesystem::path run_dir, long keep_up_to_step)
+    : dir_(std::move(run_dir)), xdmf_(dir_ / "capsules.xdmf") {
+  if (keep_up_to_step >= 0) {
+    std::ifstream in(xdmf_);
+    std::stringstream buf;
+    buf << in.rdbuf();
+    const std::string old = buf.str();
+    // Our own format: each step is one block from '   <Grid Name="step_' to its closing '   </Grid>'.
+    // (The capsule grids inside close with four spaces, so the newline in front matters.)
+    const std::string open = "   <Grid Name=\"step_", close = "\n   </Grid>\n";
+    for (std::size_t at = old.find(open); at != std::string::npos; at = old.find(open, at + 1)) {
+      const long step = std::stol(old.substr(at + open.size(), 6));
+      const std::size_t end = old.find(close, at);
+      if (end == std::string::npos) break;
+      if (step <= keep_up_to_step) kept_ += old.substr(at, end + close.size() - at);
+    }
+  }
   std::error_code ec;
   std::filesystem::create_directories(dir_ / "capsules", ec);
   if (ec) throw IoError(fmt::format("cannot create '{}': {}", (dir_ / "capsules").string(), ec.message()));
@@ -46,7 +64,7 @@ void MembraneSeries::write(long step, double t, const std::vector<SurfaceSnapsho
 
 std::string MembraneSeries::xdmf() const {
   std::string s = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-                  "  <Grid Name=\"capsules\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+                  "  <Grid Name=\"capsules\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" + kept_;
   const auto item = [](const std::string& file, const std::string& path, std::size_t rows, std::size_t cols, bool integer) {
     const std::string dims = cols == 1 ? fmt::format("{}", rows) : fmt::format("{} {}", rows, cols);
     return fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}</DataItem>", dims,

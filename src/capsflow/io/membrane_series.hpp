@@ -23,7 +23,9 @@ struct SurfaceSnapshot {
 
 class MembraneSeries {
  public:
-  explicit MembraneSeries(std::filesystem::path run_dir);
+  // With `keep_up_to_step` >= 0 (a resumed run), the steps of an existing
+  // capsules.xdmf up to that step are kept and new ones appended after them.
+  explicit MembraneSeries(std::filesystem::path run_dir, long keep_up_to_step = -1);
   // Writes capsules/step_<step>.h5 and rewrites capsules.xdmf.
   void write(long step, double t, const std::vector<SurfaceSnapshot>& capsules);
   const std::filesystem::path& xdmf_path() const { return xdmf_; }
@@ -43,6 +45,7 @@ class MembraneSeries {
   std::string xdmf() const;
 
   std::filesystem::path dir_, xdmf_;
+  std::string kept_;  // XDMF step grids carried over from before a resume
   std::vector<Entry> entries_;
 };
 

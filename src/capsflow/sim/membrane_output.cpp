@@ -6,7 +6,8 @@
 
 namespace capsflow::sim {
 
-MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules) : series_(run_dir) {
+MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step)
+    : series_(run_dir, keep_up_to_step) {
   for (const auto& c : capsules)
     topology_.push_back(std::make_unique<mesh::Topology>(c.mesh.faces, static_cast<int>(c.mesh.vertices.size())));
 }

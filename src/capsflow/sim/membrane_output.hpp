@@ -14,7 +14,8 @@ namespace capsflow::sim {
 
 class MembraneOutput {
  public:
-  MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules);
+  // keep_up_to_step >= 0: a resumed run, which keeps the earlier steps of capsules.xdmf.
+  MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step = -1);
   void write(long step, double t, const std::vector<Capsule>& capsules);
   const std::filesystem::path& xdmf() const { return series_.xdmf_path(); }
 

@@ -43,7 +43,7 @@ StepEstimate stable_time_step(const config::Config& cfg, const std::vector<Capsu
   return e;
 }
 
-Simulation::Simulation(const config::Config& cfg, int threads)
+Simulation::Simulation(const config::Config& cfg, int threads, std::optional<double> dt_override)
     : cfg_(cfg), grid_(make_grid(cfg)), f_(grid_), mu_(grid_) {
   std::size_t largest = 0;
   for (const auto& c : cfg.capsules) {
@@ -56,9 +56,9 @@ Simulation::Simulation(const config::Config& cfg, int threads)
   component_.resize(largest);
   make_face_lattices(grid_, lattice_);
   estimate_ = stable_time_step(cfg, capsules_);
-  const double dt0 = cfg.time.dt.value_or(estimate_.dt);
+  const double dt0 = dt_override ? *dt_override : cfg.time.dt.value_or(estimate_.dt);
   total_steps_ = std::max(1L, static_cast<long>(std::ceil(cfg.time.t_end / dt0 - 1e-9)));
-  dt_ = cfg.time.t_end / static_cast<double>(total_steps_);
+  dt_ = dt_override ? *dt_override : cfg.time.t_end / static_cast<double>(total_steps_);
   const auto planning = planning_of(cfg);
   double mu_min = 1, mu_max = 1;
   for (const auto& c : capsules_) {
@@ -189,6 +189,100 @@ std::vector<CapsuleRow> Simulation::capsule_rows() const {
     rows.push_back(r);
   }
   return rows;
+}
+
+}  // namespace capsflow::sim
+
+namespace capsflow::sim {
+
+namespace {
+
+template <class Array>
+std::vector<double> copy_of(const Array& a) {
+  return std::vector<double>(a.begin(), a.end());
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& p : v) out.insert(out.end(), {p.x, p.y, p.z});
+  return out;
+}
+
+void unflatten(const std::vector<double>& a, std::vector<Vec3>& v, const std::string& name) {
+  if (a.size() != 3 * v.size())
+    throw IoError(fmt::format("checkpoint array {} has {} values, this configuration needs {}", name, a.size(), 3 * v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {a[3 * i], a[3 * i + 1], a[3 * i + 2]};
+}
+
+template <class Array>
+void fill(Array& target, const std::vector<double>& a, const std::string& name) {
+  if (a.size() != target.size())
+    throw IoError(fmt::format("checkpoint array {} has {} values, this configuration needs {}", name, a.size(), target.size()));
+  std::copy(a.begin(), a.end(), target.begin());
+}
+
+}  // namespace
+
+io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
+  io::Checkpoint c;
+  c.fingerprint = fingerprint;
+  c.step = steps_;
+  c.t = t_;
+  c.arrays.emplace_back("simulation", std::vector<double>{dt_, static_cast<double>(krylov_last_), static_cast<double>(krylov_max_),
+                                                          static_cast<double>(krylov_total_)});
+  for (std::size_t k = 0; k < capsules_.size(); ++k) {
+    const Capsule& cap = capsules_[k];
+    c.arrays.emplace_back(fmt::format("capsule_{}_x", k), flatten(cap.x));
+    c.arrays.emplace_back(fmt::format("capsule_{}_U_prev", k), flatten(cap.U_prev));
+    c.arrays.emplace_back(fmt::format("capsule_{}_has_prev", k), std::vector<double>{cap.has_previous_velocity ? 1.0 : 0.0});
+  }
+  const fluid::FlowField& f = flow();
+  c.arrays.emplace_back("flow_u_x", copy_of(f.u.x));
+  c.arrays.emplace_back("flow_u_y", copy_of(f.u.y));
+  c.arrays.emplace_back("flow_u_z", copy_of(f.u.z));
+  c.arrays.emplace_back("flow_p", copy_of(f.p));
+  if (ns_) {
+    const auto& adv = const_cast<fluid::NavierStokes&>(*ns_).previous_advection();
+    c.arrays.emplace_back("ns_advection_x", copy_of(adv.x));
+    c.arrays.emplace_back("ns_advection_y", copy_of(adv.y));
+    c.arrays.emplace_back("ns_advection_z", copy_of(adv.z));
+    c.arrays.emplace_back("ns_state", std::vector<double>{ns_->has_previous_advection() ? 1.0 : 0.0, ns_->time(),
+                                                          static_cast<double>(ns_->steps())});
+  }
+  return c;
+}
+
+void Simulation::restore_state(const io::Checkpoint& c) {
+  const auto& sim = c.array("simulation");
+  if (sim.size() != 4 || sim[0] != dt_)
+    throw IoError(fmt::format("checkpoint time step {} differs from this run's {}", sim.empty() ? 0.0 : sim[0], dt_));
+  steps_ = c.step;
+  t_ = c.t;
+  krylov_last_ = static_cast<int>(sim[1]);
+  krylov_max_ = static_cast<int>(sim[2]);
+  krylov_total_ = static_cast<long>(sim[3]);
+  for (std::size_t k = 0; k < capsules_.size(); ++k) {
+    Capsule& cap = capsules_[k];
+    unflatten(c.array(fmt::format("capsule_{}_x", k)), cap.x, fmt::format("capsule_{}_x", k));
+    unflatten(c.array(fmt::format("capsule_{}_U_prev", k)), cap.U_prev, fmt::format("capsule_{}_U_prev", k));
+    cap.has_previous_velocity = c.array(fmt::format("capsule_{}_has_prev", k)).at(0) != 0.0;
+  }
+  fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
+  fill(f.u.x, c.array("flow_u_x"), "flow_u_x");
+  fill(f.u.y, c.array("flow_u_y"), "flow_u_y");
+  fill(f.u.z, c.array("flow_u_z"), "flow_u_z");
+  fill(f.p, c.array("flow_p"), "flow_p");
+  if (ns_) {
+    auto& adv = ns_->previous_advection();
+    fill(adv.x, c.array("ns_advection_x"), "ns_advection_x");
+    fill(adv.y, c.array("ns_advection_y"), "ns_advection_y");
+    fill(adv.z, c.array("ns_advection_z"), "ns_advection_z");
+    const auto& st = c.array("ns_state");
+    ns_->set_previous_advection_valid(st.at(0) != 0.0);
+    ns_->set_time(st.at(1));
+    ns_->set_steps(static_cast<long>(st.at(2)));
+  }
 }
 
 }  // namespace capsflow::sim

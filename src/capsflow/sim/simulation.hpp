@@ -16,6 +16,7 @@
 // that produces a non-finite velocity, or moves a marker more than half a
 // grid cell, stops the run with a NumericalError saying so.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "capsflow/fluid/navier_stokes.hpp"
 #include "capsflow/fluid/stokes.hpp"
 #include "capsflow/ib/lattice.hpp"
+#include "capsflow/io/checkpoint.hpp"
 #include "capsflow/fluid/viscosity.hpp"
 #include "capsflow/sim/capsule.hpp"
 #include "capsflow/sim/indicator.hpp"
@@ -58,7 +60,17 @@ struct CapsuleRow {
 
 class Simulation {
  public:
-  Simulation(const config::Config& cfg, int threads);
+  // `dt`: the time step to use instead of the estimate (a resumed run keeps
+  // the step of the run it continues, whatever t_end now is).
+  Simulation(const config::Config& cfg, int threads, std::optional<double> dt = std::nullopt);
+
+  // Everything a run needs to continue bit for bit: time, step, control
+  // points and their previous velocities, the fluid state (velocity,
+  // pressure, advection history) and the Krylov counters.
+  io::Checkpoint save_state(const std::string& fingerprint) const;
+  // Restores a saved state into a simulation built from the same
+  // configuration; IoError if the arrays do not fit it.
+  void restore_state(const io::Checkpoint& c);
 
   void step();
   double time() const { return t_; }
