@@ -90,8 +90,8 @@ TEST(Simulation, RefusesACapsuleAtTheWall) {
 
 TEST(Simulation, TimeStepEstimateShrinksForALessViscousInside) {
   // (1 + lambda)/2 = 0.6 for lambda = 0.2; lambda = 5 keeps the lambda = 1 limits (conservative).
-  const auto lo = sim::stable_time_step(small_case({"capsule[0].viscosity_ratio=0.2"}), {});
-  const auto hi = sim::stable_time_step(small_case({"capsule[0].viscosity_ratio=5.0"}), {});
+  const auto lo = sim::stable_time_step(small_case({"capsule[0].viscosity_ratio=0.2"}));
+  const auto hi = sim::stable_time_step(small_case({"capsule[0].viscosity_ratio=5.0"}));
   EXPECT_DOUBLE_EQ(lo.elastic, 0.6 * 0.3 * 0.25);
   EXPECT_DOUBLE_EQ(lo.bending, 0.6 * 0.25 * 0.25 * 0.25 / 0.1);
   EXPECT_DOUBLE_EQ(hi.elastic, 0.3 * 0.25);

@@ -26,7 +26,7 @@ fluid::Planning planning_of(const config::Config& cfg) {
 
 }  // namespace
 
-StepEstimate stable_time_step(const config::Config& cfg, const std::vector<Capsule>& /*capsules*/) {
+StepEstimate stable_time_step(const config::Config& cfg) {
   StepEstimate e{};
   double h = 1e300;
   for (int d = 0; d < 3; ++d) h = std::min(h, cfg.domain.size[d] / static_cast<double>(cfg.grid.cells[d]));
@@ -55,7 +55,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   values_.resize(largest);
   component_.resize(largest);
   make_face_lattices(grid_, lattice_);
-  estimate_ = stable_time_step(cfg, capsules_);
+  estimate_ = stable_time_step(cfg);
   const double dt0 = dt_override ? *dt_override : cfg.time.dt.value_or(estimate_.dt);
   total_steps_ = std::max(1L, static_cast<long>(std::ceil(cfg.time.t_end / dt0 - 1e-9)));
   dt_ = dt_override ? *dt_override : cfg.time.t_end / static_cast<double>(total_steps_);

@@ -50,7 +50,7 @@ namespace capsflow::sim {
 struct StepEstimate {
   double dt, elastic, bending, advective, dx;
 };
-StepEstimate stable_time_step(const config::Config& cfg, const std::vector<Capsule>& capsules);
+StepEstimate stable_time_step(const config::Config& cfg);
 
 struct CapsuleRow {
   analysis::CapsuleShape shape;
