@@ -124,15 +124,20 @@ std::vector<io::JsonObject> capsule_summaries(const sim::Simulation& s, const st
 }
 
 // Keeps the header and the rows up to time t of a time series (a resumed
-// run continues after its checkpoint; rows written after it are redone).
-void truncate_series(const fs::path& file, double t) {
+// run continues after its checkpoint; rows written after it are redone), the
+// row at t itself only if `keep_t` (it was an output step of the schedule and
+// not just the end of the earlier, shorter run).
+void truncate_series(const fs::path& file, double t, bool keep_t) {
   std::ifstream in(file);
   if (!in) throw IoError(fmt::format("cannot read '{}' to continue it", file.string()));
   std::string kept, line;
   std::getline(in, line);
   kept = line + '\n';
   while (std::getline(in, line))
-    if (!line.empty() && std::strtod(line.c_str(), nullptr) <= t) kept += line + '\n';
+    if (!line.empty()) {
+      const double row_t = std::strtod(line.c_str(), nullptr);
+      if (row_t < t || (row_t == t && keep_t)) kept += line + '\n';
+    }
   in.close();
   io::write_file_atomic(file, kept);
 }
@@ -146,8 +151,9 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
   log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}), dx = {:.4g}",
                         s.dt(), s.total_steps(), e.dt, e.elastic, e.bending, e.advective, e.dx));
   if (resumed) {
-    truncate_series(dir.file("capsules.csv"), s.time());
-    truncate_series(dir.file("fluid.csv"), s.time());
+    const bool on_schedule = s.steps() % cfg.output.every == 0;
+    truncate_series(dir.file("capsules.csv"), s.time(), on_schedule);
+    truncate_series(dir.file("fluid.csv"), s.time(), on_schedule);
   }
   const auto mode = resumed ? std::ios::app : std::ios::trunc;
   std::ofstream caps(dir.file("capsules.csv"), std::ios::out | mode), fl(dir.file("fluid.csv"), std::ios::out | mode);
@@ -156,7 +162,9 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
     caps << capsule_csv_header() << '\n';
     fl << fluid::fluid_csv_header() << '\n';
   }
-  sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? s.steps() : -1);
+  // A resumed run keeps the earlier snapshots up to the last one of the schedule.
+  const long every_m = std::max<long>(1, static_cast<long>(cfg.output.membranes_every));
+  sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? (s.steps() / every_m) * every_m : -1);
   const std::string fingerprint = cfg.resolved.continuation_fingerprint();
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
@@ -207,8 +215,7 @@ std::string show_config(const std::optional<fs::path>& file, const std::vector<s
 
 int run_case(const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
-  const config::Config cfg = config::build(load(opt.config, opt.overrides));
-  // Refuse before creating anything, so no empty run directory is left behind.
+  const config::Config cfg = config::build(load(opt.config, opt.overrides));  // config errors: before anything is created
   const int threads = apply_threads(opt.threads);
   const fs::path out = opt.out ? *opt.out : io::default_run_path(opt.config ? opt.config->stem().string() : "default");
   const auto dir = io::RunDirectory::create(out, cfg.resolved.to_toml(), opt.force);

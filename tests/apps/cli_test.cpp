@@ -241,12 +241,13 @@ TEST_F(Cli, PureFluidRunWritesFluidCsv) {
 }
 
 TEST_F(Cli, ResumedRunIsBitwiseIdenticalToAnUninterruptedOne) {
-  // 32 steps in one go, against 16 steps, then resume extended to 32 steps.
+  // 32 steps in one go, against 18 steps (not a multiple of the output and
+  // snapshot intervals), then resume extended to 32 steps.
   const std::string common = " --threads 2 --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=3"
                              " --set time.dt=0.015625 --set output.every=4 --set output.membranes_every=8";
   ASSERT_EQ(capsflow("run --out " + (dir / "whole").string() + common + " --set time.t_end=0.5").code, 0);
-  ASSERT_EQ(capsflow("run --out " + (dir / "parts").string() + common + " --set time.t_end=0.25").code, 0);
-  EXPECT_TRUE(fs::exists(dir / "parts" / "checkpoint" / "step_000000016.h5"));
+  ASSERT_EQ(capsflow("run --out " + (dir / "parts").string() + common + " --set time.t_end=0.28125").code, 0);
+  EXPECT_TRUE(fs::exists(dir / "parts" / "checkpoint" / "step_000000018.h5"));
   auto r = capsflow("resume " + (dir / "parts").string() + " --threads 2 --set time.t_end=0.5");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(read(dir / "parts" / "capsules.csv"), read(dir / "whole" / "capsules.csv"));
