@@ -30,6 +30,8 @@ class MembraneForces {
   double last_in_plane_energy() const { return in_plane_; }
   double last_bending_energy() const { return bending_; }
   const MembraneModel& model() const { return model_; }
+  // The surface jets of the last compute() or energy(), at its control points.
+  const std::vector<subdivision::SurfaceJet>& jets() const { return jets_; }
 
  private:
   double run(const std::vector<Vec3>& x, bool with_forces);

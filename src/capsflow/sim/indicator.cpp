@@ -19,6 +19,12 @@ IndicatorBuilder::IndicatorBuilder(const fluid::Grid& grid, int threads, fluid::
 void IndicatorBuilder::compute(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& x,
                                fluid::RealArray& I, const std::string& what) {
   stencils.evaluate(x, jets_);
+  compute(stencils, jets_, I, what);
+}
+
+void IndicatorBuilder::compute(const subdivision::SurfaceStencils& stencils,
+                               const std::vector<subdivision::SurfaceJet>& jets, fluid::RealArray& I,
+                               const std::string& what) {
   const int np = stencils.point_count();
   points_.resize(static_cast<std::size_t>(np));
   values_.resize(static_cast<std::size_t>(np));
@@ -26,9 +32,9 @@ void IndicatorBuilder::compute(const subdivision::SurfaceStencils& stencils, con
   std::fill(g_.y.begin(), g_.y.end(), 0.0);
   std::fill(g_.z.begin(), g_.z.end(), 0.0);
   double* target[3] = {g_.x.data(), g_.y.data() + grid_.plane(), g_.z.data()};  // y: skip the bottom wall level
-  for (int p = 0; p < np; ++p) points_[p] = jets_[p].x;
+  for (int p = 0; p < np; ++p) points_[p] = jets[p].x;
   for (int d = 0; d < 3; ++d) {
-    for (int p = 0; p < np; ++p) values_[p] = stencils.weight(p) * cross(jets_[p].a1, jets_[p].a2)[d];  // n dA
+    for (int p = 0; p < np; ++p) values_[p] = stencils.weight(p) * cross(jets[p].a1, jets[p].a2)[d];  // n dA
     ib::spread(lattice_[d], ib::Kernel::peskin4, points_, values_, target[d], what);
   }
   fluid::divergence(grid_, g_, div_);

@@ -38,6 +38,10 @@ class IndicatorBuilder {
   // `what` names the markers in the error thrown when a kernel would reach into a wall.
   void compute(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& x, fluid::RealArray& I,
                const std::string& what = "capsule quadrature point");
+  // The same from surface jets already evaluated at the quadrature points (the
+  // membrane forces evaluate them each step; the time loop reuses those).
+  void compute(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets,
+               fluid::RealArray& I, const std::string& what = "capsule quadrature point");
 
  private:
   fluid::Grid grid_;

@@ -119,7 +119,8 @@ void Simulation::build_viscosity() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     const Capsule& cap = capsules_[c];
     if (cap.viscosity_ratio == 1.0) continue;
-    indicator_->compute(*cap.stencils, cap.x, indicator_field_, quadrature_names_[c]);
+    // The forces of this step were computed at cap.x: reuse their surface jets.
+    indicator_->compute(*cap.stencils, cap.forces->jets(), indicator_field_, quadrature_names_[c]);
     const double excess = cap.viscosity_ratio - 1.0;
     for (std::size_t q = 0; q < indicator_field_.size(); ++q)
       viscosity_excess_[q] += excess * std::clamp(indicator_field_[q], 0.0, 1.0);
