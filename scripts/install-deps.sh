@@ -10,7 +10,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev
   libfftw3-dev libhdf5-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-numpy python3-matplotlib
+  python3-numpy python3-matplotlib python3-h5py
 )
 
 if [[ "${CAPSFLOW_SKIP_DEPS:-0}" == "1" ]]; then

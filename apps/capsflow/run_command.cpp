@@ -21,6 +21,7 @@
 #include "capsflow/io/run_directory.hpp"
 #include "capsflow/io/run_log.hpp"
 #include "case_plan.hpp"
+#include "post_analysis.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -121,6 +122,15 @@ std::vector<io::JsonObject> capsule_summaries(const sim::Simulation& s, const st
     out.push_back(j);
   }
   return out;
+}
+
+// summary.json of a capsule run: the top-level fields, the last diagnostics
+// per capsule, and the analyses of the whole time series (post_analysis.hpp).
+void write_capsule_summary(const io::RunDirectory& dir, const config::Config& cfg, io::JsonObject j,
+                           std::vector<io::JsonObject> capsules) {
+  add_run_analyses(dir.path(), cfg, capsules, j);
+  if (!capsules.empty()) j.set("capsules", capsules);
+  dir.write_file_atomic("summary.json", j.dump());
 }
 
 // Keeps the header and the rows up to time t of a time series (a resumed
@@ -253,8 +263,7 @@ int run_case(const RunOptions& opt) {
         throw;
       }
       log.write(fmt::format("finished: {} steps, t = {}, wall time {:.3f} s", last.steps, last.t, elapsed()));
-      dir.write_file_atomic("summary.json",
-                            summary("finished", cfg, threads, elapsed(), last.steps, last.t).set("capsules", last.capsules).dump());
+      write_capsule_summary(dir, cfg, summary("finished", cfg, threads, elapsed(), last.steps, last.t), last.capsules);
     }
     std::cout << fmt::format("run directory {}\n", dir.path().string());
     return 0;
@@ -262,8 +271,8 @@ int run_case(const RunOptions& opt) {
     // Leave a record of the failure in the run directory before reporting it.
     log.write(std::string("failed: ") + e.what());
     auto j = summary("failed", cfg, threads, elapsed(), failed_steps, last.t).set("error", e.what());
-    if (!last.capsules.empty()) j.set("capsules", last.capsules);
-    dir.write_file_atomic("summary.json", j.dump());
+    if (cfg.capsules.empty()) dir.write_file_atomic("summary.json", j.dump());
+    else write_capsule_summary(dir, cfg, j, last.capsules);
     throw;
   }
 }
@@ -299,15 +308,12 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
     run_capsules(cfg, dir, log, s, true, last);
   } catch (const std::exception& e) {
     log.write(std::string("failed: ") + e.what());
-    auto j = summary("failed", cfg, threads, elapsed(), last.steps, last.t).set("error", e.what());
-    if (!last.capsules.empty()) j.set("capsules", last.capsules);
-    dir.write_file_atomic("summary.json", j.dump());
+    write_capsule_summary(dir, cfg, summary("failed", cfg, threads, elapsed(), last.steps, last.t).set("error", e.what()),
+                          last.capsules);
     throw;
   }
   log.write(fmt::format("finished: {} steps, t = {}, wall time of this part {:.3f} s", s.steps(), s.time(), elapsed()));
-  auto j = summary("finished", cfg, threads, elapsed(), s.steps(), s.time());
-  if (!last.capsules.empty()) j.set("capsules", last.capsules);
-  dir.write_file_atomic("summary.json", j.dump());
+  write_capsule_summary(dir, cfg, summary("finished", cfg, threads, elapsed(), s.steps(), s.time()), last.capsules);
   std::cout << fmt::format("run directory {} (t = {})\n", dir.path().string(), s.time());
   return 0;
 }
