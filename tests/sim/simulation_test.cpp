@@ -54,6 +54,35 @@ TEST(Simulation, CapsuleIsCarriedByTheShearAndKeepsItsVolume) {
   EXPECT_GT(row.shape.D, 0.2);
 }
 
+TEST(Simulation, RowDiagnosticsOfTheReferenceAndTheShearedCapsule) {
+  // Catches: curvature, tension or area ratio not measured against the
+  // reference state (non-zero tension or dilation != 1 at rest), a phase that
+  // does not follow the membrane's clockwise tank-treading, or one that wraps.
+  const auto cfg = small_case();
+  sim::Simulation s(cfg, 2);
+  const auto r0 = s.capsule_rows()[0];
+  // Unit sphere, 1280 elements: |kappa_m| is 1 only on average; next to the
+  // extraordinary vertices it reaches 1.045 at this level (method notes: the
+  // geodesic-sphere curvature does not converge to 1/R at every element).
+  EXPECT_NEAR(r0.max_curvature, 1.0, 0.06);
+  // The stretches come from an eigenvalue split that is sqrt(eps)-sensitive at
+  // an isotropic state: 3e-8 G_s measured, not 1e-16.
+  EXPECT_LT(r0.max_tension, 1e-6);
+  EXPECT_NEAR(r0.max_area_ratio, 1.0, 1e-12);
+  EXPECT_GT(r0.min_angle, 0.6);
+  EXPECT_LE(r0.min_angle, M_PI / 3 + 1e-12);
+  while (s.steps() < s.total_steps()) s.step();
+  const auto r1 = s.capsule_rows()[0];
+  std::printf("t = 1: phase change %.4f rad, max tension %.4f G_s, max area ratio %.4f, max |kappa| %.4f, min angle %.4f\n",
+              r1.phase - r0.phase, r1.max_tension, r1.max_area_ratio, r1.max_curvature, r1.min_angle);
+  // Tank-treading is clockwise in u = (y, 0, 0) at about the fluid's rotation
+  // rate 1/2, plus the strain of the initial deformation (-0.73 measured).
+  EXPECT_LT(r1.phase - r0.phase, -0.2);
+  EXPECT_GT(r1.phase - r0.phase, -1.0);
+  EXPECT_GT(r1.max_tension, 0.1);
+  EXPECT_GT(r1.max_area_ratio, 1.05);
+}
+
 TEST(Simulation, RegressionGuardOnD) {
   // REGRESSION GUARD, not a validation: D at t = 1 of the small case against
   // the value this code gives at a finer setting (64^3, 5120 elements, same

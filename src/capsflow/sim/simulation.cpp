@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/ib/transfer.hpp"
@@ -18,6 +19,53 @@ fluid::Grid make_grid(const config::Config& cfg) {
   const auto& L = cfg.domain.size;
   const auto& N = cfg.grid.cells;
   return fluid::Grid(static_cast<int>(N[0]), static_cast<int>(N[1]), static_cast<int>(N[2]), L[0], L[1], L[2]);
+}
+
+Vec3 mean_point(const std::vector<Vec3>& x) {
+  Vec3 m;
+  for (const auto& p : x) m += p;
+  return (1.0 / static_cast<double>(x.size())) * m;
+}
+
+// The marker whose angle tracks tank-treading: far from the centroid in the
+// x-y plane and close to the shear plane z = z_c (a marker near the z axis
+// through the centroid would turn erratically).
+int choose_marker(const std::vector<Vec3>& x) {
+  const Vec3 m = mean_point(x);
+  int best = 0;
+  double score = -1e300;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec3 d = x[i] - m;
+    const double s = std::hypot(d.x, d.y) - 2.0 * std::abs(d.z);
+    if (s > score) {
+      score = s;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+// The angle a, shifted by a multiple of 2 pi to be nearest `near`.
+double unwrap_near(double a, double near) {
+  const double two_pi = 2.0 * M_PI;
+  return a + two_pi * std::round((near - a) / two_pi);
+}
+
+double marker_angle(const Vec3& p, const Vec3& centre) { return std::atan2(p.y - centre.y, p.x - centre.x); }
+
+double shear_modulus_of(const membrane::InPlaneLaw& law) {
+  return std::visit([](const auto& l) { return l.Gs; }, law);
+}
+
+// Smallest interior angle of the control-mesh triangles [rad].
+double min_triangle_angle(const std::vector<mesh::Face>& faces, const std::vector<Vec3>& x) {
+  double smallest = M_PI;
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 a = x[f[(k + 1) % 3]] - x[f[k]], b = x[f[(k + 2) % 3]] - x[f[k]];
+      smallest = std::min(smallest, std::atan2(norm(cross(a, b)), dot(a, b)));
+    }
+  return smallest;
 }
 
 fluid::Planning planning_of(const config::Config& cfg) {
@@ -88,6 +136,15 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     std::vector<subdivision::SurfaceJet> jets;
     c.stencils->evaluate(c.x, jets);
     initial_volume_.push_back(subdivision::integrate(*c.stencils, jets).volume);
+    marker_.push_back(choose_marker(c.x));
+    phase_.push_back(marker_angle(c.x[marker_.back()], mean_point(c.x)));
+  }
+}
+
+void Simulation::track_markers() {
+  for (std::size_t c = 0; c < capsules_.size(); ++c) {
+    const auto& x = capsules_[c].x;
+    phase_[c] = unwrap_near(marker_angle(x[marker_[c]], mean_point(x)), phase_[c]);
   }
 }
 
@@ -174,6 +231,7 @@ void Simulation::step() {
     std::swap(cap.U, cap.U_prev);
     cap.has_previous_velocity = true;
   }
+  track_markers();
   t_ = static_cast<double>(++steps_) * dt_;
 }
 
@@ -181,12 +239,22 @@ fluid::FluidDiagnostics Simulation::fluid_diagnostics() const { return fluid::di
 
 std::vector<CapsuleRow> Simulation::capsule_rows() const {
   std::vector<CapsuleRow> rows;
-  for (const auto& c : capsules_) {
+  for (std::size_t k = 0; k < capsules_.size(); ++k) {
+    const Capsule& c = capsules_[k];
     c.stencils->evaluate(c.x, jets_);
     CapsuleRow r;
     r.shape = analysis::capsule_shape(*c.stencils, jets_);
     r.energy = c.forces->last_in_plane_energy() + c.forces->last_bending_energy();
     for (const auto& f : c.F) r.max_force = std::max(r.max_force, norm(f));
+    r.phase = unwrap_near(marker_angle(c.x[marker_[k]], r.shape.centroid), phase_[k]);
+    const double Gs = shear_modulus_of(c.forces->model().law);
+    for (int p = 0; p < c.stencils->point_count(); ++p) {
+      r.max_curvature = std::max(r.max_curvature, std::abs(subdivision::point_geometry(jets_[p]).kappa_m));
+      const auto strain = c.forces->point_strain(p, jets_[p]);
+      r.max_tension = std::max(r.max_tension, strain.T1 / Gs);
+      r.max_area_ratio = std::max(r.max_area_ratio, strain.dilation);
+    }
+    r.min_angle = min_triangle_angle(c.mesh.faces, c.x);
     rows.push_back(r);
   }
   return rows;
@@ -237,6 +305,7 @@ io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
     c.arrays.emplace_back(fmt::format("capsule_{}_x", k), flatten(cap.x));
     c.arrays.emplace_back(fmt::format("capsule_{}_U_prev", k), flatten(cap.U_prev));
     c.arrays.emplace_back(fmt::format("capsule_{}_has_prev", k), std::vector<double>{cap.has_previous_velocity ? 1.0 : 0.0});
+    c.arrays.emplace_back(fmt::format("capsule_{}_phase", k), std::vector<double>{phase_[k]});
   }
   const fluid::FlowField& f = flow();
   c.arrays.emplace_back("flow_u_x", copy_of(f.u.x));
@@ -268,6 +337,7 @@ void Simulation::restore_state(const io::Checkpoint& c) {
     unflatten(c.array(fmt::format("capsule_{}_x", k)), cap.x, fmt::format("capsule_{}_x", k));
     unflatten(c.array(fmt::format("capsule_{}_U_prev", k)), cap.U_prev, fmt::format("capsule_{}_U_prev", k));
     cap.has_previous_velocity = c.array(fmt::format("capsule_{}_has_prev", k)).at(0) != 0.0;
+    phase_[k] = c.array(fmt::format("capsule_{}_phase", k)).at(0);
   }
   fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
   fill(f.u.x, c.array("flow_u_x"), "flow_u_x");

@@ -52,10 +52,16 @@ struct StepEstimate {
 };
 StepEstimate stable_time_step(const config::Config& cfg);
 
+// One row of capsules.csv (docs/output.md).
 struct CapsuleRow {
   analysis::CapsuleShape shape;
-  double energy = 0;     // membrane energy [mu shear rate a^3]
-  double max_force = 0;  // max |F_I| [mu shear rate a^2]
+  double energy = 0;         // membrane energy [mu shear rate a^3]
+  double max_force = 0;      // max |F_I| [mu shear rate a^2]
+  double phase = 0;          // tank-treading marker angle about the centroid in the x-y plane, unwrapped [rad]
+  double max_curvature = 0;  // max |kappa_m| over the quadrature points [1/a]
+  double max_tension = 0;    // largest principal tension over the quadrature points [G_s]
+  double min_angle = 0;      // smallest angle of the control-mesh triangles [rad]
+  double max_area_ratio = 0; // largest local area dilation J / Jbar at the quadrature points [1]
 };
 
 class Simulation {
@@ -101,6 +107,7 @@ class Simulation {
   void build_viscosity();
   void solve_fluid();
   void interpolate_velocities();
+  void track_markers();
 
   config::Config cfg_;
   fluid::Grid grid_;
@@ -121,6 +128,11 @@ class Simulation {
   std::vector<std::string> quadrature_names_;  // "capsule c quadrature point" (indicator)
   mutable std::vector<subdivision::SurfaceJet> jets_;  // scratch for diagnostics
   std::vector<double> initial_volume_;
+  // Tank-treading phase: one control point per capsule (near the shear plane
+  // through the centroid, far from the axis) and its unwrapped angle, updated
+  // every step so that no turn is missed between output rows.
+  std::vector<int> marker_;
+  std::vector<double> phase_;
   StepEstimate estimate_{};
   double t_ = 0, dt_ = 0;
   long steps_ = 0, total_steps_ = 0;
