@@ -5,10 +5,11 @@
 #   make test-sanitize  unit tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make docs           regenerate docs/config-reference.md from the schema
 #   make bench          build and run the benchmarks (results: build/release/bench/*.json)
+#   make validate       the validation runs against the literature (docs/validation.md; ~30-60 min on 2 cores)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 EXE  := build/release/apps/capsflow/capsflow
 
-.PHONY: deps build demo test test-all test-sanitize docs bench clean
+.PHONY: deps build demo test test-all test-sanitize docs bench validate clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -46,6 +47,11 @@ bench: build
 	    --benchmark_out_format=json $(BENCH_ARGS)
 	build/release/bench/step_bench --benchmark_out=build/release/bench/step_bench.json \
 	    --benchmark_out_format=json $(BENCH_ARGS)
+
+# Validation against the literature (docs/validation.md): resumable, VALIDATE_GROUPS to pick groups,
+# VALIDATE_FULL=1 adds the 128^3 resolution of the Fig. 8 study. Report: runs/validate/report.md.
+validate: build
+	bash scripts/validate.sh $(VALIDATE_GROUPS)
 
 clean:
 	rm -rf build

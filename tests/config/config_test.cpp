@@ -113,10 +113,10 @@ TEST(Resolved, FingerprintChangesWithAnyValue) {
 }
 
 TEST(Examples, DefaultTomlIsTheBuiltInDefaultCase) {
-  std::ifstream in(std::string(CAPSFLOW_SOURCE_DIR) + "/examples/default.toml");
-  ASSERT_TRUE(in) << "examples/default.toml missing";
+  std::ifstream in(std::string(CAPSFLOW_SOURCE_DIR) + "/examples/demo.toml");
+  ASSERT_TRUE(in) << "examples/demo.toml missing";
   std::stringstream buf;
   buf << in.rdbuf();
-  EXPECT_TRUE(load_string(buf.str(), "examples/default.toml") == builtin_default())
-      << "examples/default.toml has drifted from the built-in default case";
+  EXPECT_TRUE(load_string(buf.str(), "examples/demo.toml") == builtin_default())
+      << "examples/demo.toml has drifted from the built-in default case";
 }
