@@ -1,51 +1,17 @@
 #!/usr/bin/python3
-"""Plot D(t) and theta(t) of every capsule of a run: RUN/plots/deformation.png.
+"""D(t) and theta(t) of every capsule of one or more runs: RUN/plots/deformation.png.
 
 Usage: /usr/bin/python3 tools/plot_capsules.py RUN_DIR [RUN_DIR ...]
-Several run directories are drawn on the same axes (e.g. a grid-convergence
-series). Uses Debian's python3-numpy and python3-matplotlib.
+Kept for `make demo` and old scripts: the same picture as plot_timeseries.py
+(which has the options: labels, one capsule, literature points, output name).
 """
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-
-def read_capsules(run):
-    path = os.path.join(run, "capsules.csv")
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    return np.atleast_1d(data)
-
-
-def main(runs):
-    if not runs:
-        sys.exit(__doc__)
-    fig, (ax_d, ax_t) = plt.subplots(1, 2, figsize=(10, 4))
-    for run in runs:
-        data = read_capsules(run)
-        for c in np.unique(data["capsule"]).astype(int):
-            rows = data[data["capsule"] == c]
-            label = f"{os.path.basename(os.path.normpath(run))}, capsule {c}"
-            ax_d.plot(rows["t"], rows["D"], label=label)
-            ax_t.plot(rows["t"], rows["theta"] / np.pi, label=label)
-    ax_d.set_xlabel(r"$\dot\gamma t$")
-    ax_d.set_ylabel(r"Taylor deformation $D_{xy}$")
-    ax_t.set_xlabel(r"$\dot\gamma t$")
-    ax_t.set_ylabel(r"inclination $\theta / \pi$")
-    for ax in (ax_d, ax_t):
-        ax.grid(alpha=0.3)
-    ax_d.legend(fontsize=8)
-    fig.tight_layout()
-    out_dir = os.path.join(runs[0], "plots")
-    os.makedirs(out_dir, exist_ok=True)
-    out = os.path.join(out_dir, "deformation.png")
-    fig.savefig(out, dpi=120)
-    print(out)
-
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_timeseries  # noqa: E402
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    plot_timeseries.main(sys.argv[1:] + ["--out", os.path.join(sys.argv[1], "plots", "deformation.png")])

@@ -1,4 +1,4 @@
-add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp info.cpp surface_command.cpp material_command.cpp cli.cpp)
+add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp info.cpp surface_command.cpp material_command.cpp cli.cpp signals.cpp plots.cpp)
 target_include_directories(capsflow_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(capsflow_app
   PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_fluid capsflow_sim
@@ -7,3 +7,5 @@ target_link_libraries(capsflow_app
 
 add_executable(capsflow main.cpp)
 target_link_libraries(capsflow PRIVATE capsflow_app capsflow_options)
+# Where `capsflow run` finds tools/plot_timeseries.py (overridable at run time by CAPSFLOW_TOOLS).
+target_compile_definitions(capsflow_app PRIVATE CAPSFLOW_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

@@ -46,6 +46,8 @@ int dispatch(int argc, const char* const* argv) {
   run->add_option("-t,--threads", run_opt.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::Range(1, 4096));
   run->add_flag("-f,--force", run_opt.force, "Replace an existing run directory of the same name");
+  bool no_plots = false;
+  run->add_flag("--no-plots", no_plots, "Do not draw RUN/plots/ at the end");
   run->add_flag("-n,--dry-run", run_opt.dry_run,
                 "Validate, create the run directory and report the plan; do not step");
 
@@ -55,6 +57,7 @@ int dispatch(int argc, const char* const* argv) {
   resume->add_option("RUN_DIR", resume_dir, "Run directory")->required();
   add_set_option(resume, resume_sets)->description("Extend the run: --set time.t_end=T (nothing else may change)");
   std::optional<int> resume_threads;
+  resume->add_flag("--no-plots", no_plots, "Do not draw RUN/plots/ at the end");
   resume->add_option("-t,--threads", resume_threads, "OpenMP threads (the same count as before gives bitwise the same run)")
       ->check(CLI::Range(1, 4096));
 
@@ -114,9 +117,10 @@ int dispatch(int argc, const char* const* argv) {
     if (!config_file.empty()) run_opt.config = fs::path(config_file);
     if (!out_dir.empty()) run_opt.out = fs::path(out_dir);
     run_opt.command_line = joined_command_line(argc, argv);
+    run_opt.plots = !no_plots;
     return run_case(run_opt);
   }
-  if (resume->parsed()) return resume_run(resume_dir, resume_sets, resume_threads);
+  if (resume->parsed()) return resume_run(resume_dir, resume_sets, resume_threads, !no_plots);
   if (material->parsed()) {
     std::cout << format_material(mat, material_test(mat), mat_json);
     return 0;

@@ -14,12 +14,13 @@ struct RunOptions {
   std::optional<int> threads;                   // none: OpenMP's default
   bool force = false;                           // replace an existing run directory
   bool dry_run = false;                         // set up and report, do not step
+  bool plots = true;                            // draw RUN/plots/ at the end (plots.hpp)
   std::string command_line;                     // for log.txt
 };
 
 int run_case(const RunOptions& options);
 int resume_run(const std::filesystem::path& run_dir, const std::vector<std::string>& overrides,
-               std::optional<int> threads = std::nullopt);
+               std::optional<int> threads = std::nullopt, bool plots = true);
 std::string info_text();
 // Resolved configuration (file or built-in default) as TOML, after validation.
 std::string show_config(const std::optional<std::filesystem::path>& config, const std::vector<std::string>& overrides);

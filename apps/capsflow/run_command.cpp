@@ -14,6 +14,7 @@
 #include "capsflow/core/error.hpp"
 #include "capsflow/fluid/pure_fluid.hpp"
 #include "capsflow/io/checkpoint.hpp"
+#include "capsflow/sim/field_output.hpp"
 #include "capsflow/sim/membrane_output.hpp"
 #include "capsflow/sim/simulation.hpp"
 #include "capsflow/io/progress.hpp"
@@ -21,7 +22,9 @@
 #include "capsflow/io/run_directory.hpp"
 #include "capsflow/io/run_log.hpp"
 #include "case_plan.hpp"
+#include "plots.hpp"
 #include "post_analysis.hpp"
+#include "signals.hpp"
 #include "commands.hpp"
 
 namespace fs = std::filesystem;
@@ -152,10 +155,19 @@ void truncate_series(const fs::path& file, double t, bool keep_t) {
   io::write_file_atomic(file, kept);
 }
 
+// The step up to which a resumed run keeps the snapshots of a series written
+// every `every` steps: the last one of the schedule at or before its checkpoint.
+long kept_snapshots(const sim::Simulation& s, std::int64_t every) {
+  const long e = std::max<long>(1, static_cast<long>(every));
+  return (s.steps() / e) * e;
+}
+
 // The coupled time loop from the simulation's current state to its last step:
-// time series row by row, membrane snapshots, checkpoints by steps and by the
-// clock, and a final checkpoint. `resumed`: continue existing files.
-void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, sim::Simulation& s,
+// time series row by row, membrane and fluid snapshots, checkpoints by steps
+// and by the clock, and a final checkpoint. `resumed`: continue existing
+// files. Returns 0, or the signal (signals.hpp) that stopped it early after a
+// checkpoint of the step it had reached.
+int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, sim::Simulation& s,
                   bool resumed, CapsuleRunResult& progress_out) {
   const auto& e = s.estimate();
   log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}), dx = {:.4g}",
@@ -175,6 +187,10 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
   // A resumed run keeps the earlier snapshots up to the last one of the schedule.
   const long every_m = std::max<long>(1, static_cast<long>(cfg.output.membranes_every));
   sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? (s.steps() / every_m) * every_m : -1);
+  std::optional<sim::FieldOutput> fields;
+  if (cfg.output.fields_every > 0)
+    fields.emplace(dir.path(), s.grid(), cfg.output.fields, resumed ? kept_snapshots(s, cfg.output.fields_every) : -1);
+  const auto write_fields = [&] { fields->write(s.steps(), s.time(), s.flow(), s.viscosity().centre); };
   const std::string fingerprint = cfg.resolved.continuation_fingerprint();
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
@@ -187,13 +203,16 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
     progress_out.t = s.time();
     progress_out.capsules = capsule_summaries(s, rows);
   };
+  long checkpoint_step = -1;
   const auto checkpoint = [&] {
     const fs::path f = io::write_checkpoint(dir.path(), s.save_state(fingerprint));
+    checkpoint_step = s.steps();
     log.write(fmt::format("checkpoint {} (step {}, t = {})", f.filename().string(), s.steps(), s.time()));
   };
   if (!resumed) {
     output();
     if (cfg.output.membranes_every > 0) membranes.write(s.steps(), s.time(), s.capsules());
+    if (fields) write_fields();
   }
   auto last_checkpoint = std::chrono::steady_clock::now();
   while (s.steps() < s.total_steps()) {
@@ -202,6 +221,7 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
     if (s.steps() % cfg.output.every == 0 || last) output();
     if (cfg.output.membranes_every > 0 && (s.steps() % cfg.output.membranes_every == 0 || last))
       membranes.write(s.steps(), s.time(), s.capsules());
+    if (fields && (s.steps() % cfg.output.fields_every == 0 || last)) write_fields();
     const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() / 60.0;
     if (last || (cfg.checkpoint.every > 0 && s.steps() % cfg.checkpoint.every == 0) ||
         (cfg.checkpoint.minutes > 0 && minutes >= cfg.checkpoint.minutes)) {
@@ -209,11 +229,32 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
       last_checkpoint = std::chrono::steady_clock::now();
     }
     progress.update(s.steps(), s.time());
+    if (const int signal = StopSignals::requested(); signal != 0 && !last) {
+      if (checkpoint_step != s.steps()) checkpoint();  // (not twice: that would drop the older of the two kept)
+      progress.finish(s.steps(), s.time());
+      progress_out.steps = s.steps();
+      progress_out.t = s.time();
+      return signal;
+    }
   }
   progress.finish(s.steps(), s.time());
   if (s.variable_viscosity())
     log.write(fmt::format("variable viscosity: GMRES iterations per step max {}, mean {:.2f} ({} steps)",
                           s.max_krylov_iterations(), s.mean_krylov_iterations(), s.steps()));
+  return 0;
+}
+
+// A run stopped by a signal: log it, summary.json with status "stopped", and
+// how to continue. Returns the exit code (signals.hpp).
+int report_stopped(int signal, const io::RunDirectory& dir, const config::Config& cfg, io::RunLog& log, io::JsonObject j,
+                   const CapsuleRunResult& last) {
+  const std::string how = fmt::format("capsflow resume {}", dir.path().string());
+  log.write(fmt::format("stopped by {} at step {} (t = {}) after a checkpoint; continue with: {}", StopSignals::name(signal),
+                        last.steps, last.t, how));
+  write_capsule_summary(dir, cfg, j.set("signal", std::string(StopSignals::name(signal))), last.capsules);
+  std::cout << fmt::format("stopped by {} at step {} (t = {}), checkpoint written; continue with:\n  {}\n",
+                           StopSignals::name(signal), last.steps, last.t, how);
+  return StopSignals::exit_code(signal);
 }
 
 }  // namespace
@@ -255,15 +296,23 @@ int run_case(const RunOptions& opt) {
       log.write(fmt::format("finished: {} steps, t = {}, wall time {:.3f} s", steps, t, elapsed()));
       dir.write_file_atomic("summary.json", summary("finished", cfg, threads, elapsed(), steps, t).dump());
     } else {
+      int stopped = 0;
       try {
         sim::Simulation simulation(cfg, threads);
-        run_capsules(cfg, dir, log, simulation, false, last);
+        const StopSignals stop_signals;  // Ctrl-C or kill: checkpoint and stop (during set-up: end at once)
+        stopped = run_capsules(cfg, dir, log, simulation, false, last);
       } catch (const std::exception&) {
         failed_steps = last.steps;
         throw;
       }
+      if (stopped != 0) {
+        const int code = report_stopped(stopped, dir, cfg, log, summary("stopped", cfg, threads, elapsed(), last.steps, last.t), last);
+        if (opt.plots) draw_run_plots(dir.path(), log);
+        return code;
+      }
       log.write(fmt::format("finished: {} steps, t = {}, wall time {:.3f} s", last.steps, last.t, elapsed()));
       write_capsule_summary(dir, cfg, summary("finished", cfg, threads, elapsed(), last.steps, last.t), last.capsules);
+      if (opt.plots) draw_run_plots(dir.path(), log);
     }
     std::cout << fmt::format("run directory {}\n", dir.path().string());
     return 0;
@@ -277,7 +326,7 @@ int run_case(const RunOptions& opt) {
   }
 }
 
-int resume_run(const fs::path& run_dir, const std::vector<std::string>& overrides, std::optional<int> threads_opt) {
+int resume_run(const fs::path& run_dir, const std::vector<std::string>& overrides, std::optional<int> threads_opt, bool plots) {
   const auto wall_start = std::chrono::steady_clock::now();
   const auto dir = io::RunDirectory::open(run_dir);
   for (const auto& o : overrides)
@@ -304,16 +353,24 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   CapsuleRunResult last;
   last.steps = s.steps();
   last.t = s.time();
+  int stopped = 0;
   try {
-    run_capsules(cfg, dir, log, s, true, last);
+    const StopSignals stop_signals;
+    stopped = run_capsules(cfg, dir, log, s, true, last);
   } catch (const std::exception& e) {
     log.write(std::string("failed: ") + e.what());
     write_capsule_summary(dir, cfg, summary("failed", cfg, threads, elapsed(), last.steps, last.t).set("error", e.what()),
                           last.capsules);
     throw;
   }
+  if (stopped != 0) {
+    const int code = report_stopped(stopped, dir, cfg, log, summary("stopped", cfg, threads, elapsed(), s.steps(), s.time()), last);
+    if (plots) draw_run_plots(dir.path(), log);
+    return code;
+  }
   log.write(fmt::format("finished: {} steps, t = {}, wall time of this part {:.3f} s", s.steps(), s.time(), elapsed()));
   write_capsule_summary(dir, cfg, summary("finished", cfg, threads, elapsed(), s.steps(), s.time()), last.capsules);
+  if (plots) draw_run_plots(dir.path(), log);
   std::cout << fmt::format("run directory {} (t = {})\n", dir.path().string(), s.time());
   return 0;
 }

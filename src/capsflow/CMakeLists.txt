@@ -10,7 +10,7 @@ add_library(capsflow_config STATIC
 target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
 add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
-  io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp)
+  io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp io/field_series.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5)
 
 add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp)
@@ -22,7 +22,7 @@ add_library(capsflow_subdivision STATIC
   subdivision/refine.cpp)
 target_link_libraries(capsflow_subdivision PUBLIC capsflow_mesh Eigen3::Eigen PRIVATE capsflow_options OpenMP::OpenMP_CXX)
 
-add_library(capsflow_membrane STATIC membrane/forces.cpp membrane/tensions.cpp)
+add_library(capsflow_membrane STATIC membrane/forces.cpp membrane/tensions.cpp membrane/element_strain.cpp)
 target_link_libraries(capsflow_membrane PUBLIC capsflow_subdivision PRIVATE capsflow_options OpenMP::OpenMP_CXX)
 
 add_library(capsflow_ib STATIC ib/transfer.cpp)
@@ -32,6 +32,6 @@ add_subdirectory(fluid)
 add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
 
-add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp)
+add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp sim/field_output.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)

@@ -76,3 +76,27 @@ TEST(MembraneSeries, MissingFilesAreIoErrors) {
   EXPECT_THROW(read_h5_dataset("/nonexistent/x.h5", "/a"), IoError);
   EXPECT_FALSE(h5_dataset_exists("/nonexistent/x.h5", "/a"));
 }
+
+// Catches: per-element fields (tensions, area dilation) missing from the file
+// or described as node data (ParaView would reject the length).
+TEST(MembraneSeries, ElementFieldsAreCellAttributes) {
+  const fs::path dir = fs::temp_directory_path() / ("capsflow_h5_cells_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  MembraneSeries series(dir);
+  SurfaceSnapshot s = octahedron(1.0);
+  s.element_scalars = {{"tension_1", std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7}}};
+  series.write(3, 0.5, {s});
+  const auto t = read_h5_dataset(dir / "capsules/step_000003.h5", "/capsule_0/tension_1");
+  ASSERT_EQ(t.dims, (std::vector<std::size_t>{8}));
+  EXPECT_EQ(t.values[7], 7.0);
+  std::ifstream in(series.xdmf_path());
+  std::stringstream xml;
+  xml << in.rdbuf();
+  EXPECT_NE(xml.str().find("<Attribute Name=\"tension_1\" AttributeType=\"Scalar\" Center=\"Cell\"><DataItem Dimensions=\"8\""),
+            std::string::npos)
+      << xml.str();
+  s.element_scalars[0].second.pop_back();
+  EXPECT_THROW(series.write(4, 0.6, {s}), IoError);
+  fs::remove_all(dir);
+}

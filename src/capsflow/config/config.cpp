@@ -97,8 +97,11 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.solver.krylov_restart = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_restart"));
   cfg.time.t_end = rd.get<double>("time", "t_end");
   if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
+  cfg.time.max_volume_change = rd.get<double>("time", "max_volume_change");
   cfg.output.every = rd.get<std::int64_t>("output", "every");
   cfg.output.membranes_every = rd.get<std::int64_t>("output", "membranes_every");
+  cfg.output.fields_every = rd.get<std::int64_t>("output", "fields_every");
+  cfg.output.fields = parse_enum(rd.get<std::string>("output", "fields"), field_region_names);
   cfg.checkpoint.every = rd.get<std::int64_t>("checkpoint", "every");
   cfg.checkpoint.minutes = rd.get<double>("checkpoint", "minutes");
   auto it = r.arrays.find("capsule");
@@ -174,7 +177,8 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"capsule.law", enum_names(law_names)},
           {"capsule.bending_force", enum_names(bending_force_names)},
           {"flow.initial", enum_names(initial_flow_names)},
-          {"solver.fft_planning", enum_names(fft_planning_names)}};
+          {"solver.fft_planning", enum_names(fft_planning_names)},
+          {"output.fields", enum_names(field_region_names)}};
 }
 
 }  // namespace capsflow::config

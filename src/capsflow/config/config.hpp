@@ -54,6 +54,10 @@ inline constexpr std::array<EnumName<InitialFlow>, 2> initial_flow_names{
 inline constexpr std::array<EnumName<FftPlanning>, 2> fft_planning_names{
     {{"estimate", FftPlanning::estimate}, {"measure", FftPlanning::measure}}};
 
+enum class FieldRegion { shear_plane, volume };
+inline constexpr std::array<EnumName<FieldRegion>, 2> field_region_names{
+    {{"shear_plane", FieldRegion::shear_plane}, {"volume", FieldRegion::volume}}};
+
 struct FlowConfig {
   double Re;           // rho * shear rate * a^2 / mu; 0 = Stokes
   InitialFlow initial;
@@ -70,11 +74,14 @@ struct SolverConfig {
 struct TimeConfig {
   double t_end;               // [1/shear rate]
   std::optional<double> dt;   // [1/shear rate]; nullopt = automatic estimate
+  double max_volume_change = 0.05;  // relative; 0 = no check
 };
 
 struct OutputConfig {
   std::int64_t every;            // steps between time-series rows
   std::int64_t membranes_every;  // steps between membrane snapshots; 0 = none
+  std::int64_t fields_every = 0;  // steps between fluid snapshots; 0 = none
+  FieldRegion fields = FieldRegion::shear_plane;
 };
 
 struct CheckpointConfig {

@@ -82,7 +82,11 @@ std::vector<SectionSpec> make_schema() {
                  positive(), {}, std::nullopt, false, "", ""},
                 {"dt", Kind::real_or_auto, "1/shear rate",
                  "Time step, or \"auto\" for the stable-step estimate from membrane stiffness and grid spacing.",
-                 Value{std::string("auto")}, positive(), {}, std::nullopt, false, "", ""}}});
+                 Value{std::string("auto")}, positive(), {}, std::nullopt, false, "", ""},
+                {"max_volume_change", Kind::real, "1",
+                 "Largest relative change of a capsule's volume from its initial volume before the run is stopped as unstable; 0: no check.",
+                 Value{0.05}, closed(0, 1), {}, std::nullopt, false, "",
+                 "Checked every step on the limit surface the membrane forces are computed on (no extra surface evaluation)."}}});
 
   s.push_back({"output", false, "Time-series output; per-output sections (fields, membranes) add to it.",
                {{"every", Kind::integer, "steps", "Steps between two rows of the time series.",
@@ -90,7 +94,14 @@ std::vector<SectionSpec> make_schema() {
                 {"membranes_every", Kind::integer, "steps",
                  "Steps between two membrane snapshots (HDF5 + capsules.xdmf for ParaView); 0: none.",
                  Value{std::int64_t{1000}}, closed(0, 1e12), {}, std::nullopt, false, "",
-                 "The first and the last step are written too."}}});
+                 "The first and the last step are written too."},
+                {"fields_every", Kind::integer, "steps",
+                 "Steps between two fluid snapshots (RUN/fields/*.h5 + fields.xdmf for ParaView); 0: none.",
+                 Value{std::int64_t{0}}, closed(0, 1e12), {}, std::nullopt, false, "",
+                 "The first and the last step are written too. A volume snapshot of a 64^3 grid is about 20 MB."},
+                {"fields", Kind::choice, "", "Where the fluid snapshots sample: the whole box, or the shear plane z = 0 through the box centre.",
+                 Value{std::string("shear_plane")}, {}, {"shear_plane", "volume"}, std::nullopt, false, "",
+                 "shear_plane is the plane z = Lz/2 of the paper (our coordinates are centred), as in its Figs. 13 and 16."}}});
 
   s.push_back({"checkpoint", false,
                "Checkpoints in RUN/checkpoint/ (the newest two are kept), from which `capsflow resume` continues bit for bit.",

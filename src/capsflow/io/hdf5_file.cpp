@@ -61,9 +61,8 @@ long long H5Writer::group_for(const std::string& dataset) {
 namespace {
 template <class T>
 void write_any(long long file, const std::filesystem::path& name, const std::string& dataset, const T* data,
-               std::size_t rows, std::size_t cols, hid_t mem_type, hid_t file_type) {
-  const hsize_t dims[2] = {rows, cols};
-  const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+               const std::vector<hsize_t>& dims, hid_t mem_type, hid_t file_type) {
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   const hid_t set = H5Dcreate2(file, dataset.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const herr_t status = set < 0 ? -1 : H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
   if (set >= 0) H5Dclose(set);
@@ -73,11 +72,18 @@ void write_any(long long file, const std::filesystem::path& name, const std::str
 }  // namespace
 
 void H5Writer::write(const std::string& dataset, const double* data, std::size_t rows, std::size_t cols) {
-  write_any(group_for(dataset), tmp_, dataset, data, rows, cols, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_any(group_for(dataset), tmp_, dataset, data, cols == 1 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, cols},
+            H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+}
+
+void H5Writer::write(const std::string& dataset, const double* data, const std::vector<std::size_t>& dims) {
+  write_any(group_for(dataset), tmp_, dataset, data, std::vector<hsize_t>(dims.begin(), dims.end()), H5T_NATIVE_DOUBLE,
+            H5T_IEEE_F64LE);
 }
 
 void H5Writer::write(const std::string& dataset, const std::int32_t* data, std::size_t rows, std::size_t cols) {
-  write_any(group_for(dataset), tmp_, dataset, data, rows, cols, H5T_NATIVE_INT32, H5T_STD_I32LE);
+  write_any(group_for(dataset), tmp_, dataset, data, cols == 1 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, cols},
+            H5T_NATIVE_INT32, H5T_STD_I32LE);
 }
 
 void H5Writer::attribute(const std::string& name, double value) {

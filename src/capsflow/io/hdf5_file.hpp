@@ -21,6 +21,8 @@ class H5Writer {
   // rows x cols (cols = 1 for a vector).
   void write(const std::string& dataset, const double* data, std::size_t rows, std::size_t cols);
   void write(const std::string& dataset, const std::int32_t* data, std::size_t rows, std::size_t cols);
+  // Any rank, slowest dimension first (C order).
+  void write(const std::string& dataset, const double* data, const std::vector<std::size_t>& dims);
   void attribute(const std::string& name, double value);  // on the root group
   void close();                                           // flush and rename into place
 

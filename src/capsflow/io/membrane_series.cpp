@@ -39,7 +39,7 @@ void MembraneSeries::write(long step, double t, const std::vector<SurfaceSnapsho
   H5Writer h5(dir_ / e.file);
   h5.attribute("time", t);
   for (const auto& c : capsules) {
-    Entry::Capsule meta{c.name, c.points.size(), c.triangles.size(), {}, {}};
+    Entry::Capsule meta{c.name, c.points.size(), c.triangles.size(), {}, {}, {}};
     h5.write("/" + c.name + "/points", &c.points[0].x, c.points.size(), 3);
     std::vector<std::int32_t> tri;
     tri.reserve(3 * c.triangles.size());
@@ -54,6 +54,11 @@ void MembraneSeries::write(long step, double t, const std::vector<SurfaceSnapsho
       if (values.size() != c.points.size()) throw IoError(fmt::format("{}: field {} has the wrong length", c.name, name));
       h5.write("/" + c.name + "/" + name, &values[0].x, values.size(), 3);
       meta.vectors.push_back(name);
+    }
+    for (const auto& [name, values] : c.element_scalars) {
+      if (values.size() != c.triangles.size()) throw IoError(fmt::format("{}: field {} has the wrong length", c.name, name));
+      h5.write("/" + c.name + "/" + name, values.data(), values.size(), 1);
+      meta.element_scalars.push_back(name);
     }
     e.capsules.push_back(std::move(meta));
   }
@@ -85,6 +90,9 @@ std::string MembraneSeries::xdmf() const {
       for (const auto& a : c.vectors)
         s += fmt::format("     <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n", a,
                          item(e.file, g + a, c.points, 3, false));
+      for (const auto& a : c.element_scalars)
+        s += fmt::format("     <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Cell\">{}</Attribute>\n", a,
+                         item(e.file, g + a, c.triangles, 1, false));
       s += "    </Grid>\n";
     }
     s += "   </Grid>\n";

@@ -19,6 +19,7 @@ struct SurfaceSnapshot {
   std::vector<std::array<int, 3>> triangles;   // counter-clockwise from outside
   std::vector<std::pair<std::string, std::vector<double>>> vertex_scalars;  // one value per point
   std::vector<std::pair<std::string, std::vector<Vec3>>> vertex_vectors;    // one vector per point
+  std::vector<std::pair<std::string, std::vector<double>>> element_scalars; // one value per triangle
 };
 
 class MembraneSeries {
@@ -38,7 +39,7 @@ class MembraneSeries {
     struct Capsule {
       std::string name;
       std::size_t points, triangles;
-      std::vector<std::string> scalars, vectors;
+      std::vector<std::string> scalars, vectors, element_scalars;
     };
     std::vector<Capsule> capsules;
   };

@@ -2,14 +2,18 @@
 
 #include <fmt/format.h>
 
+#include "capsflow/membrane/element_strain.hpp"
 #include "capsflow/subdivision/surface_geometry.hpp"
 
 namespace capsflow::sim {
 
 MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step)
     : series_(run_dir, keep_up_to_step) {
-  for (const auto& c : capsules)
+  for (const auto& c : capsules) {
     topology_.push_back(std::make_unique<mesh::Topology>(c.mesh.faces, static_cast<int>(c.mesh.vertices.size())));
+    reference_jets_.emplace_back();
+    c.stencils->evaluate(c.mesh.vertices, reference_jets_.back());  // the stress-free shape
+  }
 }
 
 void MembraneOutput::write(long step, double t, const std::vector<Capsule>& capsules) {
@@ -27,6 +31,18 @@ void MembraneOutput::write(long step, double t, const std::vector<Capsule>& caps
     s.vertex_scalars = {{"mean_curvature", std::move(H)}, {"gaussian_curvature", curv.gaussian},
                         {"force_magnitude", std::move(force_magnitude)}};
     s.vertex_vectors = {{"force", cap.F}};
+    // Per element: principal stretches and tensions of the limit surface (not for the
+    // thin shell, whose tensions depend on bending too), and the area dilation.
+    if (cap.stencils->element_count() == static_cast<int>(cap.mesh.faces.size())) {
+      cap.stencils->evaluate(cap.x, jets_);
+      const auto& model = cap.forces->model();
+      const auto strain = membrane::element_strains(*cap.stencils, reference_jets_[c], jets_, model.shell ? nullptr : &model.law);
+      s.element_scalars = {{"stretch_1", strain.lambda1}, {"stretch_2", strain.lambda2}, {"area_dilation", strain.area_dilation}};
+      if (!model.shell) {
+        s.element_scalars.emplace_back("tension_1", strain.T1);
+        s.element_scalars.emplace_back("tension_2", strain.T2);
+      }
+    }
     snaps.push_back(std::move(s));
   }
   series_.write(step, t, snaps);

@@ -1,7 +1,8 @@
 #pragma once
 // Pictures of the membranes: per output step, every capsule's control
 // points with the limit surface's mean curvature H at the vertices (1/R on a
-// sphere), the nodal forces and their magnitude, written as an HDF5 + XDMF
+// sphere), the nodal forces and their magnitude, per element the principal
+// stretches, tensions [G_s] and the area dilation, written as an HDF5 + XDMF
 // series that ParaView opens (io::MembraneSeries).
 #include <memory>
 #include <vector>
@@ -22,6 +23,8 @@ class MembraneOutput {
  private:
   io::MembraneSeries series_;
   std::vector<std::unique_ptr<mesh::Topology>> topology_;  // per capsule, built once
+  std::vector<std::vector<subdivision::SurfaceJet>> reference_jets_;  // per capsule: the reference surface
+  std::vector<subdivision::SurfaceJet> jets_;                         // scratch
 };
 
 }  // namespace capsflow::sim

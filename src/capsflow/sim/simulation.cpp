@@ -101,12 +101,36 @@ void Simulation::spread_forces() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     Capsule& cap = capsules_[c];
     cap.forces->compute(cap.x, cap.F);
+    check_membrane(c);
     values_.resize(cap.x.size());  // within the capacity reserved at set-up
     for (int d = 0; d < 3; ++d) {
       for (std::size_t i = 0; i < cap.x.size(); ++i) values_[i] = cap.F[i][d];
       ib::spread(lattice_[d], ib::Kernel::peskin4, cap.x, values_, target[d], marker_names_[c]);
     }
   }
+}
+
+// Blow-up checks on the forces just computed at X^n, before they reach the
+// fluid: a non-finite force (a degenerate element, or NaN positions), and a
+// volume that drifted more than time.max_volume_change from the initial one
+// (the immersed boundary leaks volume slowly, an unstable membrane fast). The
+// volume is that of the limit surface the forces were evaluated on.
+void Simulation::check_membrane(std::size_t c) const {
+  const Capsule& cap = capsules_[c];
+  for (std::size_t i = 0; i < cap.F.size(); ++i)
+    if (!std::isfinite(cap.F[i].x) || !std::isfinite(cap.F[i].y) || !std::isfinite(cap.F[i].z))
+      throw NumericalError(fmt::format(
+          "the run went unstable at step {} (t = {:.6g}): capsule {} vertex {} has a non-finite membrane force "
+          "({}, {}, {}) at position ({:.6g}, {:.6g}, {:.6g}); reduce time.dt (now {:.3g}) or refine the mesh",
+          steps_ + 1, t_, c, i, cap.F[i].x, cap.F[i].y, cap.F[i].z, cap.x[i].x, cap.x[i].y, cap.x[i].z, dt_));
+  const double limit = cfg_.time.max_volume_change;
+  if (limit <= 0) return;
+  const double change = subdivision::integrate(*cap.stencils, cap.forces->jets()).volume / initial_volume_[c] - 1.0;
+  if (!(std::abs(change) <= limit))
+    throw NumericalError(fmt::format(
+        "the run went unstable at step {} (t = {:.6g}): capsule {} changed its volume by {:.3g} % from the initial "
+        "{:.6g} a^3, more than time.max_volume_change = {:.3g} %; reduce time.dt (now {:.3g}) or refine the grid",
+        steps_ + 1, t_, c, 100.0 * change, initial_volume_[c], 100.0 * limit, dt_));
 }
 
 // mu = 1 + sum_c (lambda_c - 1) I_c (Le & Tan 2014 eq. 2.7, one indicator per capsule). Each I_c

@@ -13,8 +13,10 @@
 //   4. interpolate the velocity at the control points, U^n;
 //   5. X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1})  (Adams-Bashforth 2; Euler on the first step).
 // The control points are the Lagrangian markers (method notes 10). A step
-// that produces a non-finite velocity, or moves a marker more than half a
-// grid cell, stops the run with a NumericalError saying so.
+// that produces a non-finite membrane force or velocity, moves a marker more
+// than half a grid cell, or changes a capsule's volume by more than
+// time.max_volume_change, stops the run with a NumericalError saying what,
+// where (capsule, vertex) and when (step, time).
 #include <memory>
 #include <optional>
 #include <string>
@@ -98,6 +100,7 @@ class Simulation {
 
  private:
   void spread_forces();
+  void check_membrane(std::size_t capsule) const;
   void build_viscosity();
   void solve_fluid();
   void interpolate_velocities();

@@ -1,0 +1,130 @@
+#include "capsflow/io/field_series.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "capsflow/core/error.hpp"
+#include "capsflow/io/hdf5_file.hpp"
+#include "capsflow/io/run_directory.hpp"
+
+namespace fs = std::filesystem;
+
+namespace capsflow::io {
+
+namespace {
+
+const std::string step_open = "   <Grid Name=\"step_", step_close = "\n   </Grid>\n";
+
+// The step grids of an earlier fields.xdmf up to `keep` (our own format: each
+// step one block from step_open to step_close).
+std::string kept_steps(const fs::path& xdmf, long keep) {
+  std::ifstream in(xdmf);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string old = buf.str();
+  std::string kept;
+  for (std::size_t at = old.find(step_open); at != std::string::npos; at = old.find(step_open, at + 1)) {
+    const long step = std::stol(old.substr(at + step_open.size(), 6));
+    const std::size_t end = old.find(step_close, at);
+    if (end == std::string::npos) break;
+    if (step <= keep) kept += old.substr(at, end + step_close.size() - at);
+  }
+  return kept;
+}
+
+// Snapshots of steps after `keep`, and temporary files a killed run left behind.
+void remove_later_files(const fs::path& folder, long keep) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("step_", 0) != 0) continue;
+    const bool temporary = name.find(".tmp-") != std::string::npos;
+    if (temporary || std::stol(name.substr(5, 6)) > keep) fs::remove(e.path(), ec);
+  }
+}
+
+std::string dims_text(const std::vector<std::size_t>& shape, std::size_t components) {
+  std::string s;
+  for (const auto n : shape) s += fmt::format("{} ", n);
+  if (components > 1) s += fmt::format("{} ", components);
+  s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+std::size_t FieldSnapshot::samples() const {
+  std::size_t n = 1;
+  for (const auto d : shape) n *= d;
+  return n;
+}
+
+FieldSeries::FieldSeries(fs::path run_dir, long keep_up_to_step) : dir_(std::move(run_dir)), xdmf_(dir_ / "fields.xdmf") {
+  std::error_code ec;
+  fs::create_directories(dir_ / "fields", ec);
+  if (ec) throw IoError(fmt::format("cannot create '{}': {}", (dir_ / "fields").string(), ec.message()));
+  if (keep_up_to_step >= 0) {
+    kept_ = kept_steps(xdmf_, keep_up_to_step);
+    remove_later_files(dir_ / "fields", keep_up_to_step);
+  }
+}
+
+void FieldSeries::write(long step, double t, const FieldSnapshot& f) {
+  const bool volume = f.shape.size() == 3;
+  if (f.shape.size() != 2 && !volume) throw IoError("field snapshot: shape must have 2 or 3 dimensions");
+  const std::size_t n = f.samples();
+  const std::string file = fmt::format("fields/step_{:06d}.h5", step);
+  H5Writer h5(dir_ / file);
+  h5.attribute("time", t);
+  h5.attribute("step", static_cast<double>(step));
+  // Sample coordinates along each axis, for readers other than ParaView.
+  const std::size_t nx = f.shape.back(), ny = f.shape[f.shape.size() - 2];
+  for (int d = 0; d < (volume ? 3 : 2); ++d) {
+    const std::size_t count = d == 0 ? nx : d == 1 ? ny : f.shape[0];
+    std::vector<double> axis(count);
+    for (std::size_t i = 0; i < count; ++i) axis[i] = f.origin[d] + static_cast<double>(i) * f.spacing[d];
+    h5.write(std::string("/") + "xyz"[d], axis.data(), count, 1);
+  }
+  if (!volume) h5.attribute("z", f.origin[2]);
+  const auto item = [&](const std::string& name, std::size_t components) {
+    return fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/{}</DataItem>",
+                       dims_text(f.shape, components), file, name);
+  };
+  std::string grid = fmt::format("{}{:06d}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", step_open, step, t);
+  const auto xml3 = [](double z, double y, double x) {
+    return fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.17g} {:.17g} {:.17g}</DataItem>", z, y, x);
+  };
+  const auto xml2 = [](double y, double x) {
+    return fmt::format("<DataItem Dimensions=\"2\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.17g} {:.17g}</DataItem>", y, x);
+  };
+  if (volume) {
+    grid += fmt::format("    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{}\"/>\n", dims_text(f.shape, 1));
+    grid += fmt::format("    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n     {}\n     {}\n    </Geometry>\n",
+                        xml3(f.origin[2], f.origin[1], f.origin[0]), xml3(f.spacing[2], f.spacing[1], f.spacing[0]));
+  } else {
+    grid += fmt::format("    <Topology TopologyType=\"2DCoRectMesh\" Dimensions=\"{}\"/>\n", dims_text(f.shape, 1));
+    grid += fmt::format("    <Geometry GeometryType=\"ORIGIN_DXDY\">\n     {}\n     {}\n    </Geometry>\n",
+                        xml2(f.origin[1], f.origin[0]), xml2(f.spacing[1], f.spacing[0]));
+  }
+  std::vector<std::size_t> vector_dims = f.shape;
+  vector_dims.push_back(3);
+  for (const auto& [name, values] : f.scalars) {
+    if (values.size() != n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), n));
+    h5.write("/" + name, values.data(), f.shape);
+    grid += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n", name, item(name, 1));
+  }
+  for (const auto& [name, values] : f.vectors) {
+    if (values.size() != 3 * n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), 3 * n));
+    h5.write("/" + name, values.data(), vector_dims);
+    grid += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n", name, item(name, 3));
+  }
+  h5.close();
+  written_ += grid + step_close.substr(1);
+  write_file_atomic(xdmf_, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                           "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" +
+                               kept_ + written_ + "  </Grid>\n </Domain>\n</Xdmf>\n");
+}
+
+}  // namespace capsflow::io

@@ -1,0 +1,35 @@
+# The plotting tools (tools/*.py) on a small real run: a 16^3 grid, a level-2
+# capsule, 40 steps with membrane and shear-plane fluid snapshots. Each test
+# runs one tool and checks that it wrote a non-empty PNG. Catches: tools that
+# break on real output (dataset names, shapes, columns), and `capsflow run`
+# no longer drawing RUN/plots/timeseries.png at the end.
+set(TOOLS_RUN ${CMAKE_CURRENT_BINARY_DIR}/tiny_run)
+set(TOOLS_PY /usr/bin/python3)
+add_test(NAME tools.tiny_run
+  COMMAND capsflow run --out ${TOOLS_RUN} --force --threads 1
+    --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=2
+    --set time.dt=0.01 --set time.t_end=0.4 --set output.every=2 --set output.membranes_every=10
+    --set output.fields_every=20 --set checkpoint.minutes=0)
+set_tests_properties(tools.tiny_run PROPERTIES FIXTURES_SETUP tools_run LABELS integration)
+
+# check_png(<test name> <png> <command...>): runs the command, then checks the PNG's signature and size.
+function(check_png name png)
+  add_test(NAME ${name}
+    COMMAND sh -c "rm -f '${png}' && \"$@\" && test -s '${png}' && head -c 8 '${png}' | grep -q PNG" sh ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED tools_run LABELS integration)
+endfunction()
+
+set(T ${PROJECT_SOURCE_DIR}/tools)
+set(O ${CMAKE_CURRENT_BINARY_DIR}/png)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/reference.csv "t,D,theta_over_pi\n0.1,0.01,0.25\n0.3,0.03,0.22\n")
+add_test(NAME tools.run_draws_timeseries COMMAND sh -c "test -s '${TOOLS_RUN}/plots/timeseries.png'")
+set_tests_properties(tools.run_draws_timeseries PROPERTIES FIXTURES_REQUIRED tools_run LABELS integration)
+check_png(tools.plot_timeseries ${O}/timeseries.png ${TOOLS_PY} ${T}/plot_timeseries.py ${TOOLS_RUN} ${TOOLS_RUN}/capsules.csv
+  --label first --label second --reference ${CMAKE_CURRENT_BINARY_DIR}/reference.csv:literature --out ${O}/timeseries.png)
+check_png(tools.plot_capsules ${TOOLS_RUN}/plots/deformation.png ${TOOLS_PY} ${T}/plot_capsules.py ${TOOLS_RUN})
+check_png(tools.plot_shapes_curvature ${O}/shapes_h.png ${TOOLS_PY} ${T}/plot_shapes.py ${TOOLS_RUN} --out ${O}/shapes_h.png)
+check_png(tools.plot_shapes_force ${O}/shapes_f.png ${TOOLS_PY} ${T}/plot_shapes.py ${TOOLS_RUN} --step 20 --color force_magnitude
+  --out ${O}/shapes_f.png)
+check_png(tools.plot_streamlines ${O}/stream.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_RUN} --out ${O}/stream.png)
+check_png(tools.plot_streamlines_capsule_frame ${O}/stream_c.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_RUN} --step 20
+  --frame capsule --out ${O}/stream_c.png)
