@@ -53,3 +53,4 @@ capsflow_test(test_element_strain LABEL unit SOURCES membrane/element_strain_tes
 capsflow_test(test_stop_and_kill LABEL integration SOURCES apps/stop_and_kill_test.cpp LIBS capsflow_io)
 add_dependencies(test_stop_and_kill capsflow)
 add_subdirectory(tools)
+capsflow_test(test_membrane_output LABEL unit SOURCES sim/membrane_output_test.cpp LIBS capsflow_sim)

@@ -3,7 +3,7 @@
 
 Usage:
   /usr/bin/python3 tools/plot_shapes.py RUN [--step N ...] [--color mean_curvature|force_magnitude|...]
-      [--out PNG]
+      [--refined] [--out PNG]
 
 One row per snapshot (default: the first and the last one written): left, a
 3-D view of every capsule's control mesh with each triangle coloured by the
@@ -11,7 +11,9 @@ mean of a per-vertex field over its corners (mean curvature H [1/a], 1 on the
 unit sphere, or the nodal force magnitude [mu shear rate a^2]; any
 per-vertex dataset of the file works), like the paper's Figs. 18 and 21;
 right, the outline of each capsule's cross-section with the shear plane
-through its centroid, z = z_c (flow along x, walls normal to y).
+through its centroid, z = z_c (flow along x, walls normal to y). --refined
+draws the limit surfaces sampled on the refined meshes instead (written with
+output.membranes_refine = 1 or 2; they carry the curvature, not the forces).
 Output: --out, default RUN/plots/shapes.png. Uses Debian's numpy, matplotlib
 and h5py (Agg backend).
 """
@@ -41,11 +43,20 @@ def snapshots(run):
     return dict(sorted(steps.items()))
 
 
-def read_capsules(path, field):
+def capsule_groups(h5, refined):
+    """Names of the capsule groups: capsule_<i>, or capsule_<i>_refined (output.membranes_refine > 0)."""
+    pattern = r"capsule_\d+_refined" if refined else r"capsule_\d+"
+    return sorted(k for k in h5.keys() if re.fullmatch(pattern, k))
+
+
+def read_capsules(path, field, refined=False):
     out = []
     with h5py.File(path, "r") as h5:
         t = float(h5.attrs.get("time", np.nan))
-        for name in sorted(k for k in h5.keys() if k.startswith("capsule_")):
+        names = capsule_groups(h5, refined)
+        if not names:
+            raise SystemExit(f"{path}: no {'refined ' if refined else ''}capsule groups (output.membranes_refine = 0?)")
+        for name in names:
             g = h5[name]
             if field not in g:
                 raise SystemExit(f"{path}: no per-vertex field '{field}' (have: {', '.join(g.keys())})")
@@ -74,6 +85,8 @@ def main(argv):
     p.add_argument("run")
     p.add_argument("--step", type=int, action="append", help="snapshot step (repeatable; default first and last)")
     p.add_argument("--color", default="mean_curvature", help="per-vertex field to colour by")
+    p.add_argument("--refined", action="store_true",
+                   help="draw the refined limit surfaces (capsule_<i>_refined, output.membranes_refine > 0)")
     p.add_argument("--out", help="PNG to write (default RUN/plots/shapes.png)")
     a = p.parse_args(argv)
 
@@ -84,7 +97,7 @@ def main(argv):
     missing = [s for s in steps if s not in available]
     if missing:
         raise SystemExit(f"no snapshot of step(s) {missing}; there are {list(available)}")
-    data = [read_capsules(available[s], a.color) for s in steps]
+    data = [read_capsules(available[s], a.color, a.refined) for s in steps]
     values = np.concatenate([c[3] for _, caps in data for c in caps])
     norm = plt.Normalize(np.min(values), np.max(values) if np.max(values) > np.min(values) else np.min(values) + 1)
     cmap = plt.get_cmap("viridis")

@@ -30,7 +30,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_shapes import section  # noqa: E402
+from plot_shapes import capsule_groups, section  # noqa: E402
 
 
 def steps_in(folder):
@@ -95,7 +95,8 @@ def main(argv):
     membranes = steps_in(os.path.join(a.run, "capsules"))
     if step in membranes:
         with h5py.File(membranes[step], "r") as h5:
-            for name in (k for k in h5.keys() if k.startswith("capsule_")):
+            names = capsule_groups(h5, True) or capsule_groups(h5, False)  # the smooth surfaces if written
+            for name in names:
                 seg = section(h5[name]["points"][()], h5[name]["triangles"][()].astype(int), 0.0)
                 ax.add_collection(LineCollection(seg, colors="C2", linewidths=2))
     ax.set_xlim(x[0], x[-1])

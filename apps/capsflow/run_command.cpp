@@ -186,7 +186,8 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   }
   // A resumed run keeps the earlier snapshots up to the last one of the schedule.
   const long every_m = std::max<long>(1, static_cast<long>(cfg.output.membranes_every));
-  sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? (s.steps() / every_m) * every_m : -1);
+  sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? (s.steps() / every_m) * every_m : -1,
+                                cfg.output.membranes_refine);
   std::optional<sim::FieldOutput> fields;
   if (cfg.output.fields_every > 0)
     fields.emplace(dir.path(), s.grid(), cfg.output.fields, resumed ? kept_snapshots(s, cfg.output.fields_every) : -1);

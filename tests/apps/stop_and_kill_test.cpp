@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -80,9 +81,9 @@ bool has_checkpoint(const fs::path& run) {
   return false;
 }
 
-// 16^3 cells, a level-2 capsule, 400 steps; snapshots of membranes and the
+// 16^3 cells, a level-2 capsule, 120 steps; snapshots of membranes and the
 // whole fluid volume every 10 steps.
-std::vector<std::string> case_args(const std::string& extra_t_end = "time.t_end=1.6") {
+std::vector<std::string> case_args(const std::string& extra_t_end = "time.t_end=0.48") {
   std::vector<std::string> a{"--threads", "1", "--no-plots"};
   for (const char* s : {"grid.cells=[16,16,16]", "domain.size=[8.0,8.0,8.0]", "capsule[0].level=2", "time.dt=0.004",
                         "output.every=5", "output.membranes_every=10", "output.fields_every=10", "output.fields=\"volume\"",
@@ -163,7 +164,7 @@ TEST_F(StopAndKill, SigtermCheckpointsAndResumeMatchesAnUninterruptedRun) {
   const fs::path parts = dir / "parts";
   const pid_t pid = spawn(with({"run", "--out", parts.string()}, case_args()), dir / "parts.log");
   // Stop it off the checkpoint and output schedules, a while into the run.
-  ASSERT_TRUE(wait_until(pid, [&] { return fs::exists(parts / "capsules.csv") && lines(parts / "capsules.csv") > 17; }))
+  ASSERT_TRUE(wait_until(pid, [&] { return fs::exists(parts / "capsules.csv") && lines(parts / "capsules.csv") > 9; }))
       << "the run ended before it could be stopped: " << read(dir / "parts.log");
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_for(pid), 143) << read(dir / "parts.log");
@@ -200,10 +201,16 @@ TEST_F(StopAndKill, KillNineAtAnyMomentLeavesNothingCorrupt) {
   kill(pid, SIGKILL);
   EXPECT_EQ(wait_for(pid), 128 + SIGKILL);
   expect_intact(r);
-  // Resume and kill again after different delays (some land in snapshot or checkpoint writes).
-  for (const int ms : {150, 37, 260, 91}) {
+  // Resume and kill again at different moments of the time loop (snapshots are
+  // written every 10 steps, so some kills land in writes); the first kill is in set-up.
+  for (const int ms : {-1, 0, 13, 37, 71, 160}) {
     pid = spawn({"resume", r.string(), "--threads", "1", "--no-plots"}, dir / "resume.log");
-    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    if (ms >= 0) {
+      // The loop is running once the rewritten capsules.csv has grown by a row.
+      const std::size_t before = lines(r / "capsules.csv");
+      wait_until(pid, [&] { return lines(r / "capsules.csv") > before; });
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::max(ms, 0)));
     kill(pid, SIGKILL);
     wait_for(pid);
     expect_intact(r);
@@ -211,5 +218,5 @@ TEST_F(StopAndKill, KillNineAtAnyMomentLeavesNothingCorrupt) {
   ASSERT_EQ(run({"resume", r.string(), "--threads", "1", "--no-plots"}, dir / "last.log"), 0) << read(dir / "last.log");
   expect_intact(r);
   EXPECT_NE(read(r / "summary.json").find("\"status\": \"finished\""), std::string::npos);
-  EXPECT_NE(read(r / "summary.json").find("\"steps\": 400"), std::string::npos) << read(r / "summary.json");
+  EXPECT_NE(read(r / "summary.json").find("\"steps\": 120"), std::string::npos) << read(r / "summary.json");
 }

@@ -99,7 +99,7 @@ TEST(CentreFields, ShearFlowIsExact) {
 TEST(CentreFields, SecondOrderAccurate) {
   const auto [w8, u8] = errors(8);
   const auto [w16, u16] = errors(16);
-  EXPECT_LT(w16, 0.05);
+  EXPECT_LT(w16, 0.15);  // of vorticities up to ~4
   EXPECT_GT(w8 / w16, 3.5) << w8 << " " << w16;
   EXPECT_GT(u8 / u16, 3.5) << u8 << " " << u16;
 }

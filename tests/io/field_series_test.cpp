@@ -14,6 +14,7 @@
 #include "capsflow/io/hdf5_file.hpp"
 
 using namespace capsflow::io;
+using capsflow::IoError;
 namespace fs = std::filesystem;
 
 namespace {
@@ -65,7 +66,9 @@ int check_xdmf(const fs::path& dir, const std::string& text) {
     const fs::path file = dir / ref.substr(0, colon);
     const std::string path = ref.substr(colon + 1);
     EXPECT_TRUE(h5_dataset_exists(file, path)) << ref;
-    if (h5_dataset_exists(file, path)) EXPECT_EQ(read_h5_dataset(file, path).dims, dims) << ref;
+    if (h5_dataset_exists(file, path)) {
+      EXPECT_EQ(read_h5_dataset(file, path).dims, dims) << ref;
+    }
     ++count;
   }
   return count;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "capsflow/membrane/tensions.hpp"
 #include "capsflow/mesh/geodesic.hpp"
 

@@ -100,6 +100,7 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.time.max_volume_change = rd.get<double>("time", "max_volume_change");
   cfg.output.every = rd.get<std::int64_t>("output", "every");
   cfg.output.membranes_every = rd.get<std::int64_t>("output", "membranes_every");
+  cfg.output.membranes_refine = static_cast<int>(rd.get<std::int64_t>("output", "membranes_refine"));
   cfg.output.fields_every = rd.get<std::int64_t>("output", "fields_every");
   cfg.output.fields = parse_enum(rd.get<std::string>("output", "fields"), field_region_names);
   cfg.checkpoint.every = rd.get<std::int64_t>("checkpoint", "every");

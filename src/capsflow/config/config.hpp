@@ -80,6 +80,7 @@ struct TimeConfig {
 struct OutputConfig {
   std::int64_t every;            // steps between time-series rows
   std::int64_t membranes_every;  // steps between membrane snapshots; 0 = none
+  int membranes_refine = 0;        // 0, 1, 2: refined limit surfaces in the membrane snapshots
   std::int64_t fields_every = 0;  // steps between fluid snapshots; 0 = none
   FieldRegion fields = FieldRegion::shear_plane;
 };

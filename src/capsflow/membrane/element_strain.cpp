@@ -17,12 +17,16 @@ struct Metric {
 Metric metric(const subdivision::SurfaceJet& j) { return {dot(j.a1, j.a1), dot(j.a1, j.a2), dot(j.a2, j.a2)}; }
 
 // Squared principal stretches: eigenvalues of C = Gbar^{-1} g (real and
-// positive: C is similar to a symmetric positive definite matrix).
+// positive: C is similar to a symmetric positive definite matrix), with the
+// discriminant ((c11 - c22)/2)^2 + c12 c21 formed directly, so that an
+// isotropic stretch (C = lambda^2 I) gives a zero root exactly instead of the
+// sqrt(round-off) of trace^2/4 - det.
 std::pair<double, double> squared_stretches(const Metric& G, const Metric& g) {
-  const double inv = 1.0 / G.det();
-  const double c11 = inv * (G.g22 * g.g11 - G.g12 * g.g12), c22 = inv * (G.g11 * g.g22 - G.g12 * g.g12);
-  const double half_trace = 0.5 * (c11 + c22), det = g.det() * inv;
-  const double root = std::sqrt(std::max(0.0, half_trace * half_trace - det));
+  const double inv = 1.0 / G.det();  // Gbar^{-1} = inv [[G22, -G12], [-G12, G11]]
+  const double c11 = inv * (G.g22 * g.g11 - G.g12 * g.g12), c12 = inv * (G.g22 * g.g12 - G.g12 * g.g22);
+  const double c21 = inv * (G.g11 * g.g12 - G.g12 * g.g11), c22 = inv * (G.g11 * g.g22 - G.g12 * g.g12);
+  const double half_trace = 0.5 * (c11 + c22), half_difference = 0.5 * (c11 - c22);
+  const double root = std::sqrt(std::max(0.0, half_difference * half_difference + c12 * c21));
   return {half_trace + root, std::max(0.0, half_trace - root)};
 }
 

@@ -3,16 +3,36 @@
 #include <fmt/format.h>
 
 #include "capsflow/membrane/element_strain.hpp"
+#include "capsflow/subdivision/refine.hpp"
 #include "capsflow/subdivision/surface_geometry.hpp"
 
 namespace capsflow::sim {
 
-MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step)
-    : series_(run_dir, keep_up_to_step) {
+namespace {
+
+// The control mesh refined `times` times with the rules of the capsule's scheme (the limit surface is unchanged).
+mesh::TriMesh refined(const mesh::TriMesh& m, subdivision::Evaluation mode, int times) {
+  const auto rules = mode == subdivision::Evaluation::loop ? subdivision::Rules::original : subdivision::Rules::modified;
+  mesh::TriMesh r = m;
+  for (int i = 0; i < times; ++i) r = subdivision::loop_refine(r, rules);
+  return r;
+}
+
+}  // namespace
+
+MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step,
+                               int refine)
+    : series_(run_dir, keep_up_to_step), refine_(refine) {
   for (const auto& c : capsules) {
     topology_.push_back(std::make_unique<mesh::Topology>(c.mesh.faces, static_cast<int>(c.mesh.vertices.size())));
     reference_jets_.emplace_back();
     c.stencils->evaluate(c.mesh.vertices, reference_jets_.back());  // the stress-free shape
+    if (refine_ > 0 && c.stencils->mode() != subdivision::Evaluation::paper) {
+      const mesh::TriMesh r = refined(c.mesh, c.stencils->mode(), refine_);
+      refined_topology_.push_back(std::make_unique<mesh::Topology>(r.faces, static_cast<int>(r.vertices.size())));
+    } else {
+      refined_topology_.push_back(nullptr);
+    }
   }
 }
 
@@ -44,6 +64,19 @@ void MembraneOutput::write(long step, double t, const std::vector<Capsule>& caps
       }
     }
     snaps.push_back(std::move(s));
+    if (refine_ > 0 && refined_topology_[c]) {
+      const mesh::TriMesh r = refined(mesh::TriMesh{cap.x, cap.mesh.faces}, cap.stencils->mode(), refine_);
+      const auto mode = cap.stencils->mode();
+      io::SurfaceSnapshot fine;
+      fine.name = fmt::format("capsule_{}_refined", c);
+      fine.points = subdivision::vertex_limits(*refined_topology_[c], r.faces, r.vertices, mode).position;
+      fine.triangles = r.faces;
+      const auto k = subdivision::vertex_curvatures(*refined_topology_[c], r.faces, r.vertices, mode);
+      std::vector<double> Hf(k.kappa_m.size());
+      for (std::size_t i = 0; i < Hf.size(); ++i) Hf[i] = -k.kappa_m[i];
+      fine.vertex_scalars = {{"mean_curvature", std::move(Hf)}, {"gaussian_curvature", k.gaussian}};
+      snaps.push_back(std::move(fine));
+    }
   }
   series_.write(step, t, snaps);
 }

@@ -16,7 +16,11 @@ namespace capsflow::sim {
 class MembraneOutput {
  public:
   // keep_up_to_step >= 0: a resumed run, which keeps the earlier steps of capsules.xdmf.
-  MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step = -1);
+  // refine > 0: each capsule also as "capsule_<i>_refined", its limit surface sampled at the
+  // vertices of the control mesh refined `refine` times (4^refine times the triangles), with
+  // the mean curvature there: smooth pictures (not for the paper scheme, which has no refinement rule).
+  MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step = -1,
+                 int refine = 0);
   void write(long step, double t, const std::vector<Capsule>& capsules);
   const std::filesystem::path& xdmf() const { return series_.xdmf_path(); }
 
@@ -25,6 +29,8 @@ class MembraneOutput {
   std::vector<std::unique_ptr<mesh::Topology>> topology_;  // per capsule, built once
   std::vector<std::vector<subdivision::SurfaceJet>> reference_jets_;  // per capsule: the reference surface
   std::vector<subdivision::SurfaceJet> jets_;                         // scratch
+  int refine_ = 0;
+  std::vector<std::unique_ptr<mesh::Topology>> refined_topology_;  // per capsule (refine > 0)
 };
 
 }  // namespace capsflow::sim
