@@ -130,7 +130,7 @@ void expect_intact(const fs::path& run) {
         EXPECT_TRUE(!f.empty() && *end == '\0') << csv << ": '" << f << "' in " << line;
       }
     }
-    EXPECT_GT(rows, 10u) << csv;
+    EXPECT_GE(rows, 9u) << csv;  // at least up to the first checkpoint (step 40, a row every 5 steps)
   }
   for (const char* xdmf : {"capsules.xdmf", "fields.xdmf"}) {
     const std::string text = read(run / xdmf);
