@@ -9,8 +9,16 @@ add_test(NAME tools.tiny_run
   COMMAND capsflow run --out ${TOOLS_RUN} --force --threads 1
     --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=2
     --set time.dt=0.01 --set time.t_end=0.4 --set output.every=2 --set output.membranes_every=10
-    --set output.fields_every=20 --set checkpoint.minutes=0)
+    --set output.fields_every=20 --set output.membranes_refine=1 --set checkpoint.minutes=0)
 set_tests_properties(tools.tiny_run PROPERTIES FIXTURES_SETUP tools_run LABELS integration)
+# The same with volume snapshots of the fluid, 10 steps.
+set(TOOLS_VOLUME_RUN ${CMAKE_CURRENT_BINARY_DIR}/tiny_volume_run)
+add_test(NAME tools.tiny_volume_run
+  COMMAND capsflow run --out ${TOOLS_VOLUME_RUN} --force --threads 1 --no-plots
+    --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=2
+    --set time.dt=0.01 --set time.t_end=0.1 --set output.every=2 --set output.membranes_every=5
+    --set output.fields_every=5 --set output.fields=\"volume\" --set checkpoint.minutes=0)
+set_tests_properties(tools.tiny_volume_run PROPERTIES FIXTURES_SETUP tools_run LABELS integration)
 
 # check_png(<test name> <png> <command...>): runs the command, then checks the PNG's signature and size.
 function(check_png name png)
@@ -33,3 +41,10 @@ check_png(tools.plot_shapes_force ${O}/shapes_f.png ${TOOLS_PY} ${T}/plot_shapes
 check_png(tools.plot_streamlines ${O}/stream.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_RUN} --out ${O}/stream.png)
 check_png(tools.plot_streamlines_capsule_frame ${O}/stream_c.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_RUN} --step 20
   --frame capsule --out ${O}/stream_c.png)
+check_png(tools.plot_shapes_refined ${O}/shapes_r.png ${TOOLS_PY} ${T}/plot_shapes.py ${TOOLS_RUN} --refined --out ${O}/shapes_r.png)
+check_png(tools.plot_streamlines_volume ${O}/stream_v.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_VOLUME_RUN}
+  --out ${O}/stream_v.png)
+# The XDMF files parsed as XML with every HDF5 reference and shape checked (tools/check_xdmf.py).
+add_test(NAME tools.check_xdmf COMMAND ${TOOLS_PY} ${T}/check_xdmf.py ${TOOLS_RUN})
+add_test(NAME tools.check_xdmf_volume COMMAND ${TOOLS_PY} ${T}/check_xdmf.py ${TOOLS_VOLUME_RUN})
+set_tests_properties(tools.check_xdmf tools.check_xdmf_volume PROPERTIES FIXTURES_REQUIRED tools_run LABELS integration)
