@@ -65,9 +65,7 @@ TEST(Simulation, RowDiagnosticsOfTheReferenceAndTheShearedCapsule) {
   // extraordinary vertices it reaches 1.045 at this level (method notes: the
   // geodesic-sphere curvature does not converge to 1/R at every element).
   EXPECT_NEAR(r0.max_curvature, 1.0, 0.06);
-  // The stretches come from an eigenvalue split that is sqrt(eps)-sensitive at
-  // an isotropic state: 3e-8 G_s measured, not 1e-16.
-  EXPECT_LT(r0.max_tension, 1e-6);
+  EXPECT_LT(r0.max_tension, 1e-12);
   EXPECT_NEAR(r0.max_area_ratio, 1.0, 1e-12);
   EXPECT_GT(r0.min_angle, 0.6);
   EXPECT_LE(r0.min_angle, M_PI / 3 + 1e-12);

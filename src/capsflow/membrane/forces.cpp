@@ -1,6 +1,5 @@
 #include "capsflow/membrane/forces.hpp"
 
-#include "capsflow/membrane/tensions.hpp"
 
 #include <stdexcept>
 
@@ -184,18 +183,5 @@ double MembraneForces::compute(const std::vector<Vec3>& x, std::vector<Vec3>& F)
 }
 
 double MembraneForces::energy(const std::vector<Vec3>& x) { return run(x, false); }
-
-MembraneForces::PointStrain MembraneForces::point_strain(int p, const subdivision::SurfaceJet& j) const {
-  const double g11 = dot(j.a1, j.a1), g12 = dot(j.a1, j.a2), g22 = dot(j.a2, j.a2);
-  const double* gbi = &gbar_inv_[3 * static_cast<std::size_t>(p)];
-  // Invariants of the mixed tensor gbar^{ac} g_cb: its trace, and its
-  // determinant det g / det gbar = (J / Jbar)^2.
-  const double trace = gbi[0] * g11 + 2.0 * gbi[1] * g12 + gbi[2] * g22;
-  const double dilation = std::sqrt(std::max(0.0, g11 * g22 - g12 * g12)) / Jbar_[p];
-  const double half = 0.5 * trace, disc = std::sqrt(std::max(0.0, half * half - dilation * dilation));
-  const double l1 = std::sqrt(half + disc), l2 = std::sqrt(std::max(0.0, half - disc));
-  const Tensions T = principal_tensions(model_.law, l1, l2);
-  return {l1, l2, dilation, T.T1, T.T2};
-}
 
 }  // namespace capsflow::membrane

@@ -33,16 +33,6 @@ class MembraneForces {
   // The surface jets of the last compute() or energy(), at its control points.
   const std::vector<subdivision::SurfaceJet>& jets() const { return jets_; }
 
-  // Local strain and stress at quadrature point p of the surface whose jet is `j`:
-  // principal stretches lambda1 >= lambda2 (square roots of the eigenvalues of
-  // gbar^{-1} g), area dilation J / Jbar = lambda1 lambda2, and the principal
-  // Cauchy tensions of the in-plane law (membrane/tensions.hpp) [G_s units
-  // times G_s, i.e. mu shear rate a]. For the thin shell: of its neo-Hookean
-  // in-plane part (the through-thickness bending stress is left out).
-  struct PointStrain {
-    double lambda1, lambda2, dilation, T1, T2;
-  };
-  PointStrain point_strain(int p, const subdivision::SurfaceJet& j) const;
 
  private:
   double run(const std::vector<Vec3>& x, bool with_forces);

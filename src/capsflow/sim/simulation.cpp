@@ -8,6 +8,7 @@
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/ib/transfer.hpp"
+#include "capsflow/membrane/element_strain.hpp"
 #include "capsflow/sim/face_lattices.hpp"
 #include "capsflow/subdivision/surface_geometry.hpp"
 
@@ -136,6 +137,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     std::vector<subdivision::SurfaceJet> jets;
     c.stencils->evaluate(c.x, jets);
     initial_volume_.push_back(subdivision::integrate(*c.stencils, jets).volume);
+    reference_jets_.push_back(jets);  // the initial shape is the reference state
     marker_.push_back(choose_marker(c.x));
     phase_.push_back(marker_angle(c.x[marker_.back()], mean_point(c.x)));
   }
@@ -271,12 +273,13 @@ std::vector<CapsuleRow> Simulation::capsule_rows() const {
     r.energy = c.forces->last_in_plane_energy() + c.forces->last_bending_energy();
     for (const auto& f : c.F) r.max_force = std::max(r.max_force, norm(f));
     r.phase = unwrap_near(marker_angle(c.x[marker_[k]], r.shape.centroid), phase_[k]);
-    const double Gs = shear_modulus_of(c.forces->model().law);
-    for (int p = 0; p < c.stencils->point_count(); ++p) {
-      r.max_curvature = std::max(r.max_curvature, std::abs(subdivision::point_geometry(jets_[p]).kappa_m));
-      const auto strain = c.forces->point_strain(p, jets_[p]);
-      r.max_tension = std::max(r.max_tension, strain.T1 / Gs);
-      r.max_area_ratio = std::max(r.max_area_ratio, strain.dilation);
+    for (const auto& j : jets_) r.max_curvature = std::max(r.max_curvature, std::abs(subdivision::point_geometry(j).kappa_m));
+    const auto& law = c.forces->model().law;
+    const auto strain = membrane::element_strains(*c.stencils, reference_jets_[k], jets_, &law);
+    const double Gs = shear_modulus_of(law);
+    for (std::size_t e = 0; e < strain.T1.size(); ++e) {
+      r.max_tension = std::max(r.max_tension, strain.T1[e] / Gs);
+      r.max_area_ratio = std::max(r.max_area_ratio, strain.area_dilation[e]);
     }
     r.min_angle = min_triangle_angle(c.mesh.faces, c.x);
     rows.push_back(r);

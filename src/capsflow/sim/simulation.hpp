@@ -136,6 +136,7 @@ class Simulation {
   // every step so that no turn is missed between output rows.
   std::vector<int> marker_;
   std::vector<double> phase_;
+  std::vector<std::vector<subdivision::SurfaceJet>> reference_jets_;  // per capsule, for strains and tensions
   StepEstimate estimate_{};
   double t_ = 0, dt_ = 0;
   long steps_ = 0, total_steps_ = 0;
