@@ -41,6 +41,7 @@ capsflow_test(test_tensions LABEL unit SOURCES membrane/tensions_test.cpp LIBS c
 capsflow_test(test_ib_transfer LABEL unit SOURCES ib/transfer_test.cpp LIBS capsflow_ib OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 capsflow_test(test_taylor_deformation LABEL unit SOURCES analysis/taylor_deformation_test.cpp LIBS capsflow_analysis)
+capsflow_test(test_motion LABEL unit SOURCES analysis/motion_test.cpp LIBS capsflow_analysis)
 capsflow_test(test_simulation LABEL unit SOURCES sim/simulation_test.cpp LIBS capsflow_sim)
 capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow_sim)
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)

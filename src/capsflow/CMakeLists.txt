@@ -29,7 +29,7 @@ add_library(capsflow_ib STATIC ib/transfer.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 
-add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
+add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp analysis/motion.cpp)
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp)
