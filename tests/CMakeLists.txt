@@ -18,6 +18,8 @@ capsflow_test(test_loader LABEL unit SOURCES config/loader_test.cpp LIBS capsflo
 capsflow_test(test_config LABEL unit SOURCES config/config_test.cpp LIBS capsflow_config)
 capsflow_test(test_explain LABEL unit SOURCES config/explain_test.cpp LIBS capsflow_config)
 capsflow_test(test_json_writer LABEL unit SOURCES io/json_writer_test.cpp LIBS capsflow_io)
+capsflow_test(test_json_reader LABEL unit SOURCES io/json_reader_test.cpp LIBS capsflow_io)
+capsflow_test(test_csv_table LABEL unit SOURCES io/csv_table_test.cpp LIBS capsflow_io)
 capsflow_test(test_run_log LABEL unit SOURCES io/run_log_test.cpp LIBS capsflow_io)
 capsflow_test(test_run_directory LABEL unit SOURCES io/run_directory_test.cpp LIBS capsflow_io)
 capsflow_test(test_progress LABEL unit SOURCES io/progress_test.cpp LIBS capsflow_io)

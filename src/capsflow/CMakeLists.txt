@@ -9,7 +9,7 @@ add_library(capsflow_config STATIC
   config/value.cpp config/schema.cpp config/resolved.cpp config/loader.cpp config/config.cpp config/explain.cpp)
 target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
-add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
+add_library(capsflow_io STATIC io/json_writer.cpp io/json_reader.cpp io/csv_table.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
   io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5)
 
