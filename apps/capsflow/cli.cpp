@@ -6,9 +6,11 @@
 #include "capsflow/config/explain.hpp"
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
+#include "bifurcate.hpp"
 #include "commands.hpp"
 #include "material_command.hpp"
 #include "surface_command.hpp"
+#include "sweep.hpp"
 
 namespace fs = std::filesystem;
 
@@ -59,6 +61,27 @@ int dispatch(int argc, const char* const* argv) {
       ->check(CLI::Range(1, 4096));
 
   app.add_subcommand("info", "Version, git revision, compiler, libraries, threads");
+
+  SweepOptions sweep_opt;
+  std::string sweep_file, sweep_out;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run the grid of cases of a sweep file, several at once, resumable; writes ROOT/sweep.csv (docs/campaigns.md)");
+  sweep->add_option("SWEEP", sweep_file, "Sweep file (TOML): base, out, jobs, threads, set, [parameters]")
+      ->type_name("SWEEP.toml")->required();
+  sweep->add_option("-o,--out", sweep_out, "Output root (replaces the file's `out`)");
+  sweep->add_option("-j,--jobs", sweep_opt.jobs, "Concurrent runs (replaces the file's `jobs`)")->check(CLI::Range(1, 4096));
+  sweep->add_flag("-n,--dry-run", sweep_opt.dry_run, "Validate every case and list what would run or be reused");
+
+  BifurcateOptions bif_opt;
+  std::string bif_file, bif_out;
+  auto* bifurcate = app.add_subcommand(
+      "bifurcate", "Bisect the initial offset y0 of a capsule pair for the reversing/crossing threshold y0c; "
+                   "writes ROOT/bifurcation.csv (docs/campaigns.md)");
+  bifurcate->add_option("BIF", bif_file, "Bifurcation file (TOML): base, out, jobs, threads, set, y_low, y_high, "
+                                         "tolerance, heights, max_evaluations")
+      ->type_name("BIF.toml")->required();
+  bifurcate->add_option("-o,--out", bif_out, "Output root (replaces the file's `out`)");
+  bifurcate->add_option("-j,--jobs", bif_opt.jobs, "Concurrent runs (replaces the file's `jobs`)")->check(CLI::Range(1, 4096));
 
   SurfaceOptions surf;
   bool surf_json = false;
@@ -117,6 +140,16 @@ int dispatch(int argc, const char* const* argv) {
     return run_case(run_opt);
   }
   if (resume->parsed()) return resume_run(resume_dir, resume_sets, resume_threads);
+  if (sweep->parsed()) {
+    sweep_opt.file = sweep_file;
+    if (!sweep_out.empty()) sweep_opt.out = fs::path(sweep_out);
+    return run_sweep(sweep_opt);
+  }
+  if (bifurcate->parsed()) {
+    bif_opt.file = bif_file;
+    if (!bif_out.empty()) bif_opt.out = fs::path(bif_out);
+    return run_bifurcate(bif_opt);
+  }
   if (material->parsed()) {
     std::cout << format_material(mat, material_test(mat), mat_json);
     return 0;

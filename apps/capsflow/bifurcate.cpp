@@ -1,0 +1,205 @@
+#include "bifurcate.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+
+#include "bifurcate_bisection.hpp"
+#include "capsflow/config/config.hpp"
+#include "capsflow/config/loader.hpp"
+#include "capsflow/config/value.hpp"
+#include "capsflow/core/error.hpp"
+#include "capsflow/io/json_reader.hpp"
+#include "capsflow/io/run_directory.hpp"
+#include "sweep.hpp"
+
+namespace fs = std::filesystem;
+
+namespace capsflow::app {
+
+namespace {
+
+std::string real3(const std::array<double, 3>& v) {
+  return fmt::format("[{},{},{}]", config::format_real(v[0]), config::format_real(v[1]), config::format_real(v[2]));
+}
+
+std::string label(double x) { return fmt::format("{}", x); }
+
+// The pair outcome a finished run reports; "failed" when it did not finish.
+std::string read_outcome(const CaseOutcome& o) {
+  if (o.status == CaseStatus::failed) return "failed";
+  try {
+    const auto j = io::read_json_file(o.spec.run_dir / "summary.json");
+    const auto* v = j.at_path("pair.outcome");
+    return v && v->as_string() ? *v->as_string() : std::string("undetermined");
+  } catch (const IoError&) {
+    return "failed";
+  }
+}
+
+struct Height {
+  double Ly;
+  Bisection bisection;
+};
+
+std::string bifurcation_table(const BifurcationFile& bif, const std::vector<Height>& heights) {
+  std::string out = "Ly,G,y0c,low,high,evaluations,converged,message\n";
+  for (const auto& h : heights) {
+    const auto& b = h.bisection;
+    out += fmt::format("{},{},{},{},{},{},{},{}\n", h.Ly, bif.G, b.converged() ? label(b.critical()) : std::string(),
+                       b.low(), b.high(), b.evaluations(), b.converged() ? "true" : "false", csv_cell(b.message()));
+  }
+  return out;
+}
+
+}  // namespace
+
+BifurcationFile read_bifurcation_file(const fs::path& file, const std::optional<fs::path>& out) {
+  const auto root = parse_campaign_file(file);
+  CampaignProblems problems;
+  BifurcationFile bif;
+  bif.common = read_campaign_common(root, file, {"y_low", "y_high", "tolerance", "heights", "max_evaluations"},
+                                    fs::path("runs") / file.stem(), problems);
+  if (out) bif.common.out = *out;
+  const auto number = [&](const char* key, double& into) {
+    const auto* node = root.get(key);
+    const auto x = positive_number(node);
+    if (!node) problems.add(fmt::format("{}: missing (a positive number, in a)", key));
+    else if (!x) problems.add(node->source(), fmt::format("{}: must be a positive number (in a)", key));
+    else into = *x;
+  };
+  number("y_low", bif.y_low);
+  number("y_high", bif.y_high);
+  number("tolerance", bif.tolerance);
+  if (bif.y_low > 0 && bif.y_high > 0 && bif.y_low >= bif.y_high)
+    problems.add(root.get("y_low")->source(),
+                 fmt::format("y_low = {} must be below y_high = {} (y_low is expected to reverse, y_high to cross)",
+                             bif.y_low, bif.y_high));
+  if (const auto* m = root.get("max_evaluations")) {
+    const auto i = m->value_exact<std::int64_t>();
+    if (!i || *i < 2 || *i > 1000) problems.add(m->source(), "max_evaluations: must be an integer from 2 to 1000");
+    else bif.max_evaluations = static_cast<int>(*i);
+  }
+  if (const auto* h = root.get("heights")) {
+    const auto* arr = h->as_array();
+    if (!arr || arr->empty()) problems.add(h->source(), "heights: must be a non-empty list of channel heights Ly (in a)");
+    else
+      for (const auto& v : *arr) {
+        const auto x = positive_number(&v);
+        if (!x) problems.add(v.source(), "heights: every Ly must be a positive number (in a)");
+        else bif.heights.push_back(*x);
+      }
+  }
+  problems.throw_if_any(file);
+  // The base: exactly two capsules.
+  const auto cfg = config::build(config::load_file(bif.common.base, bif.common.fixed));
+  if (cfg.capsules.size() != 2)
+    problems.add(fmt::format("base {}: has {} [[capsule]] entries; a pair needs exactly 2", bif.common.base.string(),
+                             cfg.capsules.size()));
+  else {
+    bif.center_a = cfg.capsules[0].center;
+    bif.center_b = cfg.capsules[1].center;
+    bif.G = cfg.capsules[0].G;
+  }
+  bif.size = cfg.domain.size;
+  bif.cells = cfg.grid.cells;
+  if (bif.heights.empty()) bif.heights.push_back(bif.size[1]);
+  problems.throw_if_any(file);
+  // Both ends of the bracket must be valid configurations at every height.
+  for (double Ly : bif.heights)
+    for (double y : {bif.y_low, bif.y_high}) {
+      try {
+        (void)bifurcation_case(bif, Ly, y);
+      } catch (const Error& e) {
+        problems.add(fmt::format("Ly = {}, y0 = {}: {}", Ly, y, e.what()));
+      }
+    }
+  problems.throw_if_any(file);
+  return bif;
+}
+
+CaseSpec bifurcation_case(const BifurcationFile& bif, double Ly, double y0) {
+  CaseSpec c;
+  c.overrides = bif.common.fixed;
+  auto size = bif.size;
+  auto cells = bif.cells;
+  size[1] = Ly;
+  cells[1] = std::max<std::int64_t>(4, std::llround(static_cast<double>(bif.cells[1]) * Ly / bif.size[1]));
+  auto a = bif.center_a, b = bif.center_b;
+  a[1] = y0;
+  b[1] = -y0;
+  c.overrides.push_back("domain.size=" + real3(size));
+  c.overrides.push_back(fmt::format("grid.cells=[{},{},{}]", cells[0], cells[1], cells[2]));
+  c.overrides.push_back("capsule[0].center=" + real3(a));
+  c.overrides.push_back("capsule[1].center=" + real3(b));
+  c.name = "Ly_" + filesystem_safe(label(Ly)) + "__y0_" + filesystem_safe(label(y0));
+  c.run_dir = bif.common.out / ("Ly_" + filesystem_safe(label(Ly))) / ("y0_" + filesystem_safe(label(y0)));
+  c.fingerprint = case_fingerprint(bif.common.base, c.overrides);
+  return c;
+}
+
+int run_bifurcate(const BifurcateOptions& opt) {
+  BifurcationFile bif = read_bifurcation_file(opt.file, opt.out);
+  if (opt.jobs) bif.common.jobs = *opt.jobs;
+  std::vector<Height> heights;
+  for (double Ly : bif.heights) heights.push_back({Ly, Bisection(bif.y_low, bif.y_high, bif.tolerance, bif.max_evaluations)});
+  std::cout << fmt::format("bifurcate {}: y0 in [{}, {}] to {} for Ly = {} in {}; {} at once\n", opt.file.string(), bif.y_low,
+                           bif.y_high, bif.tolerance, [&] {
+                             std::string s;
+                             for (std::size_t i = 0; i < bif.heights.size(); ++i) {
+                               if (i) s += ", ";
+                               s += label(bif.heights[i]);
+                             }
+                             return s;
+                           }(),
+                           bif.common.out.string(), bif.common.jobs);
+  fs::create_directories(bif.common.out);
+  RunnerOptions ro;
+  ro.executable = fs::read_symlink("/proc/self/exe");
+  ro.base_config = bif.common.base;
+  ro.jobs = bif.common.jobs;
+  ro.threads = bif.common.threads;
+  ro.log_dir = bif.common.out / "logs";
+  CaseRunner runner(ro);
+  std::map<std::string, std::pair<std::size_t, double>> asked;  // case name -> height, y0
+  const auto ask = [&](std::size_t h) {
+    for (double y : heights[h].bisection.queries()) {
+      auto spec = bifurcation_case(bif, heights[h].Ly, y);
+      asked[spec.name] = {h, y};
+      runner.submit(std::move(spec));
+    }
+  };
+  for (std::size_t h = 0; h < heights.size(); ++h) ask(h);
+  std::string evaluations = "Ly,y0,outcome,status,run_dir\n";
+  while (auto o = runner.wait_next()) {
+    const auto [h, y] = asked.at(o->spec.name);
+    const std::string outcome = read_outcome(*o);
+    heights[h].bisection.record(y, outcome);
+    std::cout << fmt::format("Ly = {}, y0 = {}: {} ({}{})", heights[h].Ly, y, outcome, to_string(o->status),
+                             o->status == CaseStatus::finished ? fmt::format(", {:.1f} s", o->wall_seconds) : "");
+    if (o->status == CaseStatus::failed) std::cout << ": " << o->message;
+    std::cout << std::endl;
+    evaluations += fmt::format("{},{},{},{},{}\n", heights[h].Ly, y, outcome, to_string(o->status),
+                               csv_cell(o->spec.run_dir.string()));
+    ask(h);
+    io::write_file_atomic(bif.common.out / "evaluations.csv", evaluations);
+    io::write_file_atomic(bif.common.out / "bifurcation.csv", bifurcation_table(bif, heights));
+  }
+  for (auto& h : heights) (void)h.bisection.queries();  // lets a finished bracket say so
+  io::write_file_atomic(bif.common.out / "bifurcation.csv", bifurcation_table(bif, heights));
+  bool all = true;
+  for (const auto& h : heights) {
+    std::cout << fmt::format("Ly = {}: {}{}\n", h.Ly,
+                             h.bisection.converged() ? fmt::format("y0c = {} +- {}; ", h.bisection.critical(),
+                                                                   0.5 * (h.bisection.high() - h.bisection.low()))
+                                                     : std::string(),
+                             h.bisection.message());
+    all = all && h.bisection.converged();
+  }
+  std::cout << fmt::format("bifurcation table {}\n", (bif.common.out / "bifurcation.csv").string());
+  return all ? 0 : 6;
+}
+
+}  // namespace capsflow::app
