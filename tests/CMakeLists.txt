@@ -27,6 +27,10 @@ capsflow_test(test_case_plan LABEL unit SOURCES apps/case_plan_test.cpp LIBS cap
 capsflow_test(test_surface_command LABEL unit SOURCES apps/surface_command_test.cpp LIBS capsflow_app)
 capsflow_test(test_cli LABEL integration SOURCES apps/cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_cli capsflow)
+capsflow_test(test_bifurcate_bisection LABEL unit SOURCES apps/bifurcate_bisection_test.cpp LIBS capsflow_app)
+capsflow_test(test_campaign LABEL unit SOURCES apps/campaign_test.cpp LIBS capsflow_app)
+capsflow_test(test_campaign_cli LABEL integration SOURCES apps/campaign_cli_test.cpp LIBS capsflow_app)
+add_dependencies(test_campaign_cli capsflow)
 
 capsflow_test(test_tri_mesh LABEL unit SOURCES mesh/tri_mesh_test.cpp LIBS capsflow_mesh)
 capsflow_test(test_geodesic LABEL unit SOURCES mesh/geodesic_test.cpp LIBS capsflow_subdivision)

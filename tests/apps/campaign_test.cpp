@@ -1,0 +1,156 @@
+// Sweep and bifurcation files, and the motion object from a capsules.csv,
+// in-process. Catches: bad campaign files accepted (unknown keys, bad
+// values, missing base, invalid case configurations), a wrong grid or case
+// names, and the motion summary reading columns by position or failing
+// without the phase column.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "bifurcate.hpp"
+#include "capsflow/core/error.hpp"
+#include "motion_summary.hpp"
+#include "sweep.hpp"
+
+namespace fs = std::filesystem;
+using namespace capsflow::app;
+
+namespace {
+
+class Campaign : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("capsflow_campaign_" + std::to_string(getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    write("base.toml", "[grid]\ncells = [16, 16, 16]\n[[capsule]]\nlevel = 1\n");
+    write("pair.toml",
+          "[grid]\ncells = [16, 16, 16]\n[[capsule]]\nlevel = 1\ncenter = [-2.5, 0.5, 0.0]\n"
+          "[[capsule]]\nlevel = 1\ncenter = [2.5, -0.5, 0.0]\n");
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+  // The ConfigError message of reading a sweep file, or "" when accepted.
+  std::string sweep_error(const std::string& text) const {
+    try {
+      const auto s = read_sweep_file(write("s.toml", text));
+      (void)sweep_cases(s);
+      return "";
+    } catch (const capsflow::ConfigError& e) {
+      return e.what();
+    }
+  }
+  std::string bif_error(const std::string& text) const {
+    try {
+      (void)read_bifurcation_file(write("b.toml", text));
+      return "";
+    } catch (const capsflow::ConfigError& e) {
+      return e.what();
+    }
+  }
+  fs::path dir;
+};
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "missing '" << (part) << "' in:\n" << (text)
+
+}  // namespace
+
+TEST_F(Campaign, SweepGridAndNames) {
+  const auto s = read_sweep_file(write("s.toml", "base = \"base.toml\"\nout = \"R\"\njobs = 3\n[parameters]\n"
+                                                  "\"capsule.0.viscosity_ratio\" = [0.5, 2]\ncapsule.0.G = [0.1, 0.2, 1.4]\n"));
+  EXPECT_EQ(s.common.jobs, 3);
+  EXPECT_EQ(s.common.base, dir / "base.toml");  // relative to the sweep file
+  ASSERT_EQ(s.parameters.size(), 2u);           // a quoted and a nested key alike
+  const auto cases = sweep_cases(s);
+  ASSERT_EQ(cases.size(), 6u);
+  EXPECT_EQ(cases[0].spec.name, "G_0.1__viscosity_ratio_0.5");
+  EXPECT_EQ(cases[1].spec.name, "G_0.1__viscosity_ratio_2");
+  EXPECT_EQ(cases[5].spec.name, "G_1.4__viscosity_ratio_2");
+  EXPECT_EQ(cases[5].spec.overrides, (std::vector<std::string>{"capsule.0.G=1.4", "capsule.0.viscosity_ratio=2"}));
+  EXPECT_EQ(cases[5].spec.run_dir, fs::path("R") / "G_1.4__viscosity_ratio_2");
+  EXPECT_NE(cases[0].spec.fingerprint, cases[1].spec.fingerprint);
+}
+
+TEST_F(Campaign, BadSweepFilesAreRefused) {
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\njbos = 2\n[parameters]\n\"capsule.0.G\" = [0.1]\n"),
+             "jbos: unknown key; did you mean 'jobs'?");
+  EXPECT_HAS(sweep_error("[parameters]\n\"capsule.0.G\" = [0.1]\n"), "base: missing");
+  EXPECT_HAS(sweep_error("base = \"nope.toml\"\n[parameters]\n\"capsule.0.G\" = [0.1]\n"), "no such file");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\njobs = 0\n[parameters]\n\"capsule.0.G\" = [0.1]\n"),
+             "jobs: must be an integer from 1 to 4096");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\n"), "parameters: missing");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\n[parameters]\n\"capsule.0.G\" = 0.1\n"), "must be a non-empty list");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\n[parameters]\n\"capsule.0.G\" = [0.1, 0.1]\n"), "listed twice");
+  // A key or value the configuration refuses: the loader's message, naming the case.
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\n[parameters]\n\"capsule.0.viscosity_rato\" = [1.0]\n"),
+             "did you mean 'viscosity_ratio'?");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\n[parameters]\n\"capsule.0.G\" = [0.1, -1.0]\n"), "case G_-1");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\nset = [\"time.t_end\"]\n[parameters]\n\"capsule.0.G\" = [0.1]\n"),
+             "set: must be a list of \"key.path=value\" strings");
+  EXPECT_HAS(sweep_error("base = \"base.toml\"\n[parameters\n"), "not valid TOML");
+  // Every problem at once.
+  EXPECT_HAS(sweep_error("base = 3\njobs = -1\n[parameters]\n\"capsule.0.G\" = []\n"), "3 problems");
+}
+
+TEST_F(Campaign, BifurcationCasesSetHeightAndOffsets) {
+  const auto b = read_bifurcation_file(
+      write("b.toml", "base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.05\nheights = [10, 20]\n"));
+  EXPECT_EQ(b.heights, (std::vector<double>{10, 20}));
+  EXPECT_DOUBLE_EQ(b.center_a[0], -2.5);
+  const auto c = bifurcation_case(b, 20.0, 0.3);
+  EXPECT_EQ(c.overrides, (std::vector<std::string>{"domain.size=[10.0,20.0,10.0]", "grid.cells=[16,32,16]",
+                                                   "capsule[0].center=[-2.5,0.3,0.0]", "capsule[1].center=[2.5,-0.3,0.0]"}));
+  EXPECT_EQ(c.name, "Ly_20__y0_0.3");
+}
+
+TEST_F(Campaign, BadBifurcationFilesAreRefused) {
+  EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_hihg = 1.0\ntolerance = 0.05\n"),
+             "y_hihg: unknown key; did you mean 'y_high'?");
+  EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 1.0\ny_high = 0.5\ntolerance = 0.05\n"), "must be below y_high");
+  EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = -1\n"),
+             "tolerance: must be a positive number");
+  EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.1\nheights = [10, \"x\"]\n"),
+             "every Ly must be a positive number");
+  EXPECT_HAS(bif_error("base = \"base.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.1\n"), "a pair needs exactly 2");
+  // y_high puts the capsules through the walls of a low channel: the configuration's own check.
+  EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_high = 4.5\ntolerance = 0.1\n"), "Ly = 10, y0 = 4.5");
+}
+
+TEST_F(Campaign, MotionFromCapsulesCsvByColumnName) {
+  // Two capsules interleaved, columns in an unusual order, no phase column.
+  std::string csv = "theta,capsule,D,t\n";
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = 0.05 * i;
+    csv += std::to_string(0.4 + 0.1 * std::sin(2 * std::numbers::pi * t / 5.0)) + ",0,0.1," + std::to_string(t) + "\n";
+    csv += std::to_string(0.3) + ",1,0.1," + std::to_string(t) + "\n";
+  }
+  const auto table = capsflow::io::CsvTable::parse(csv, "capsules.csv");
+  const auto m0 = capsule_motion(table, 0);
+  EXPECT_EQ(m0.regime, capsflow::analysis::MotionRegime::swinging) << m0.reason;
+  EXPECT_NEAR(m0.period, 5.0, 0.05);
+  EXPECT_TRUE(std::isnan(m0.tank_treading_frequency));
+  EXPECT_EQ(capsule_motion(table, 1).regime, capsflow::analysis::MotionRegime::steady);
+  // Without theta: undetermined, saying why.
+  const auto none = capsule_motion(capsflow::io::CsvTable::parse("t,capsule\n0,0\n", "c.csv"), 0);
+  EXPECT_EQ(none.regime, capsflow::analysis::MotionRegime::undetermined);
+  EXPECT_HAS(none.reason, "no column 'theta'");
+  // The JSON object has the contract's fields, null where unknown.
+  const auto j = motion_json(m0).dump(-1);
+  EXPECT_HAS(j, "\"regime\":\"swinging\"");
+  EXPECT_HAS(j, "\"tank_treading_frequency\":null");
+  for (const char* f : {"mean_theta", "swing_amplitude", "period"}) EXPECT_HAS(j, std::string("\"") + f + "\":");
+}
+
+TEST(CsvCell, QuotesOnlyWhenNeeded) {
+  EXPECT_EQ(csv_cell("abc"), "abc");
+  EXPECT_EQ(csv_cell("[1,2]"), "\"[1,2]\"");
+  EXPECT_EQ(csv_cell("say \"x\""), "\"say \"\"x\"\"\"");
+}
