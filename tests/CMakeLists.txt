@@ -53,3 +53,10 @@ capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
 capsflow_test(test_checkpoint LABEL unit SOURCES io/checkpoint_test.cpp LIBS capsflow_io)
 capsflow_test(test_indicator LABEL unit SOURCES sim/indicator_test.cpp LIBS capsflow_sim)
+
+# Campaign plot tools on synthetic tables (Debian's python3 with numpy and matplotlib).
+foreach(tool phase_diagram bifurcation)
+  add_test(NAME tools.plot_${tool} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_tools_test.py
+                                           ${PROJECT_SOURCE_DIR} ${tool})
+  set_tests_properties(tools.plot_${tool} PROPERTIES LABELS unit)
+endforeach()

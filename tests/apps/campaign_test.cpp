@@ -154,3 +154,23 @@ TEST(CsvCell, QuotesOnlyWhenNeeded) {
   EXPECT_EQ(csv_cell("[1,2]"), "\"[1,2]\"");
   EXPECT_EQ(csv_cell("say \"x\""), "\"say \"\"x\"\"\"");
 }
+
+// The example campaign files are valid; their bases are written elsewhere
+// (examples/rbc_swinging.toml, examples/pair_spheres.toml), so a missing
+// base skips. Catches: an example that no longer parses or names a key
+// the configuration refuses.
+TEST(CampaignExamples, AreValid) {
+  const fs::path examples = fs::path(CAPSFLOW_SOURCE_DIR) / "examples";
+  int checked = 0;
+  if (fs::exists(examples / "rbc_swinging.toml")) {
+    const auto s = read_sweep_file(examples / "rbc_phase_diagram.toml");
+    EXPECT_EQ(sweep_cases(s).size(), 25u);
+    ++checked;
+  }
+  if (fs::exists(examples / "pair_spheres.toml")) {
+    const auto b = read_bifurcation_file(examples / "pair_bifurcation.toml");
+    EXPECT_EQ(b.heights, (std::vector<double>{10.0, 20.0}));
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "the examples' base configurations are not in this tree yet";
+}
