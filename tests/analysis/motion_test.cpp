@@ -189,3 +189,12 @@ TEST(Motion, ShortOrAmbiguousSeriesAreUndetermined) {
   r = classify_motion({0, 1, 2}, {0, 1});
   EXPECT_EQ(r.regime, MotionRegime::undetermined);
 }
+
+// Catches: an oscillating axis with a membrane that does not tank-tread
+// passed off as ordinary swinging without a word.
+TEST(Motion, SwingingWithoutTankTreadingIsNoted) {
+  const auto s = sample([](double t) { return 0.4 + 0.1 * std::sin(2 * pi * t / 5.0); }, 50.0, 0.05, 0.0);
+  const auto r = classify(s);
+  EXPECT_EQ(r.regime, MotionRegime::swinging);
+  EXPECT_NE(r.reason.find("does not tank-tread"), std::string::npos) << r.reason;
+}

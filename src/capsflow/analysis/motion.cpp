@@ -291,6 +291,8 @@ MotionResult classify_motion(const std::vector<double>& t_all, const std::vector
     }
     r.regime = MotionRegime::swinging;
     r.reason = counts;
+    if (has_phase && !(r.tank_treading_frequency > 0))
+      r.reason += "; note: the membrane does not tank-tread (theta - phase does not increase)";
     return r;
   }
   if (runs.size() == 1) {  // tumbling only
