@@ -198,3 +198,13 @@ TEST(Motion, SwingingWithoutTankTreadingIsNoted) {
   EXPECT_EQ(r.regime, MotionRegime::swinging);
   EXPECT_NE(r.reason.find("does not tank-tread"), std::string::npos) << r.reason;
 }
+
+// Catches: a capsule that approaches its steady angle slowly (a sphere,
+// Fig. 9) left undetermined although it has settled over the later half.
+TEST(Motion, SteadyAfterASlowApproach) {
+  const auto s = sample([](double t) { return 0.45 - 0.2 * std::exp(-t / 2.0); }, 20.0, 0.05, 0.3);
+  const auto r = classify(s);
+  EXPECT_EQ(r.regime, MotionRegime::steady) << r.reason;
+  EXPECT_NEAR(r.mean_theta, 0.45, 1e-3);
+  EXPECT_NEAR(r.tank_treading_frequency, 0.3, 1e-3);
+}

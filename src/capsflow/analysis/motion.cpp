@@ -255,14 +255,21 @@ MotionResult classify_motion(const std::vector<double>& t_all, const std::vector
 
   const auto [lo, hi] = std::minmax_element(th.begin(), th.end());
   if (runs.empty()) {
+    // Steady once theta has settled: within the band over the analysed part,
+    // or over its second half (a slow approach to the steady angle before).
     const double band = std::max(opt.steady_tolerance, opt.noise_factor * noise);
-    if (*hi - *lo <= band) {
+    std::size_t from = 0;
+    if (*hi - *lo > band)
+      while (from < n && t[from] < 0.5 * (t.front() + t.back())) ++from;
+    const auto [lo2, hi2] = std::minmax_element(th.begin() + static_cast<std::ptrdiff_t>(from), th.end());
+    if (*hi2 - *lo2 <= band && n - from + 1 >= static_cast<std::size_t>(std::max(2, opt.min_samples / 2))) {
       r.regime = MotionRegime::steady;
-      r.mean_theta = wrap_axis_angle(time_average(t, th, 0, n));
-      r.swing_amplitude = 0.5 * (*hi - *lo);
+      r.mean_theta = wrap_axis_angle(time_average(t, th, from, n));
+      r.swing_amplitude = 0.5 * (*hi2 - *lo2);
       r.period = nan;
-      r.tank_treading_frequency = tank_treading(t, th, phase, 0, n);
-      r.reason = "theta stays within " + fmt_num(*hi - *lo) + " rad (tolerance " + fmt_num(band) + ")";
+      r.tank_treading_frequency = tank_treading(t, th, phase, from, n);
+      r.reason = "theta stays within " + fmt_num(*hi2 - *lo2) + " rad (tolerance " + fmt_num(band) + ") for t >= " +
+                 fmt_num(t[from]);
     } else {
       r.reason = "theta changes by " + fmt_num(*hi - *lo) + " rad with no swing reversal or flip (" + counts +
                  "): still relaxing; run longer (a swinging period needs 3 reversals, tumbling a fall of pi)";
