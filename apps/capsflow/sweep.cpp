@@ -53,15 +53,15 @@ void collect_parameters(const toml::table& table, const std::string& prefix, Swe
 // The parameter's name in case names: the last part of its key, or the
 // whole key (dots as '-') where two parameters end alike.
 std::vector<std::string> short_names(const std::vector<SweepParameter>& params) {
+  const auto last = [](const std::string& key) { return key.substr(key.rfind('.') + 1); };
   std::vector<std::string> out;
-  for (const auto& p : params) out.push_back(p.key.substr(p.key.rfind('.') + 1));
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (std::count(out.begin(), out.end(), out[i]) > 1)
-      for (std::size_t j = 0; j < params.size(); ++j)
-        if (params[j].key.substr(params[j].key.rfind('.') + 1) == params[i].key.substr(params[i].key.rfind('.') + 1)) {
-          out[j] = params[j].key;
-          std::replace(out[j].begin(), out[j].end(), '.', '-');
-        }
+  for (const auto& p : params) {
+    const auto alike = std::count_if(params.begin(), params.end(),
+                                     [&](const SweepParameter& q) { return last(q.key) == last(p.key); });
+    std::string name = alike > 1 ? p.key : last(p.key);
+    std::replace(name.begin(), name.end(), '.', '-');
+    out.push_back(std::move(name));
+  }
   return out;
 }
 

@@ -79,6 +79,17 @@ TEST_F(Campaign, SweepGridAndNames) {
   EXPECT_NE(cases[0].spec.fingerprint, cases[1].spec.fingerprint);
 }
 
+// Catches: two parameters ending alike (both capsules' G) giving clashing case names.
+TEST_F(Campaign, SweepNamesOfKeysEndingAlike) {
+  write("two.toml", "[grid]\ncells = [16, 16, 16]\n[[capsule]]\nlevel = 1\ncenter = [-2.5, 0.0, 0.0]\n"
+                    "[[capsule]]\nlevel = 1\ncenter = [2.5, 0.0, 0.0]\n");
+  const auto s = read_sweep_file(write("s.toml", "base = \"two.toml\"\n[parameters]\n\"capsule.0.G\" = [0.1]\n"
+                                                  "\"capsule.1.G\" = [0.2]\n\"flow.Re\" = [0.01]\n"));
+  const auto cases = sweep_cases(s);
+  ASSERT_EQ(cases.size(), 1u);
+  EXPECT_EQ(cases[0].spec.name, "capsule-0-G_0.1__capsule-1-G_0.2__Re_0.01");
+}
+
 TEST_F(Campaign, BadSweepFilesAreRefused) {
   EXPECT_HAS(sweep_error("base = \"base.toml\"\njbos = 2\n[parameters]\n\"capsule.0.G\" = [0.1]\n"),
              "jbos: unknown key; did you mean 'jobs'?");
