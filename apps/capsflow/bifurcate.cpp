@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -60,7 +61,7 @@ BifurcationFile read_bifurcation_file(const fs::path& file, const std::optional<
   const auto root = parse_campaign_file(file);
   CampaignProblems problems;
   BifurcationFile bif;
-  bif.common = read_campaign_common(root, file, {"y_low", "y_high", "tolerance", "heights", "max_evaluations"},
+  bif.common = read_campaign_common(root, file, {"y_low", "y_high", "tolerance", "heights", "max_evaluations", "t_end_factor"},
                                     fs::path("runs") / file.stem(), problems);
   if (out) bif.common.out = *out;
   const auto number = [&](const char* key, double& into) {
@@ -81,6 +82,10 @@ BifurcationFile read_bifurcation_file(const fs::path& file, const std::optional<
     const auto i = m->value_exact<std::int64_t>();
     if (!i || *i < 2 || *i > 1000) problems.add(m->source(), "max_evaluations: must be an integer from 2 to 1000");
     else bif.max_evaluations = static_cast<int>(*i);
+  }
+  if (const auto* f = root.get("t_end_factor")) {
+    if (const auto x = positive_number(f)) bif.t_end_factor = *x;
+    else problems.add(f->source(), "t_end_factor: must be a positive number");
   }
   if (const auto* h = root.get("heights")) {
     const auto* arr = h->as_array();
@@ -104,6 +109,7 @@ BifurcationFile read_bifurcation_file(const fs::path& file, const std::optional<
     bif.G = cfg.capsules[0].G;
   }
   bif.size = cfg.domain.size;
+  bif.t_end = cfg.time.t_end;
   bif.cells = cfg.grid.cells;
   if (bif.heights.empty()) bif.heights.push_back(bif.size[1]);
   problems.throw_if_any(file);
@@ -134,6 +140,10 @@ CaseSpec bifurcation_case(const BifurcationFile& bif, double Ly, double y0) {
   c.overrides.push_back(fmt::format("grid.cells=[{},{},{}]", cells[0], cells[1], cells[2]));
   c.overrides.push_back("capsule[0].center=" + real3(a));
   c.overrides.push_back("capsule[1].center=" + real3(b));
+  if (bif.t_end_factor) {
+    const double approach = std::abs(bif.center_b[0] - bif.center_a[0]) / (2.0 * y0);
+    c.overrides.push_back("time.t_end=" + config::format_real(std::max(bif.t_end, *bif.t_end_factor * approach)));
+  }
   c.name = "Ly_" + filesystem_safe(label(Ly)) + "__y0_" + filesystem_safe(label(y0));
   c.run_dir = bif.common.out / ("Ly_" + filesystem_safe(label(Ly))) / ("y0_" + filesystem_safe(label(y0)));
   c.fingerprint = case_fingerprint(bif.common.base, c.overrides);
@@ -155,6 +165,16 @@ int run_bifurcate(const BifurcateOptions& opt) {
                              return s;
                            }(),
                            bif.common.out.string(), bif.common.jobs);
+  if (opt.dry_run) {
+    for (double Ly : bif.heights)
+      for (double y : {bif.y_low, bif.y_high}) {
+        const auto c = bifurcation_case(bif, Ly, y);
+        std::cout << fmt::format("  {} {}:", case_is_finished(c.run_dir, c.fingerprint) ? "reuse" : "run  ", c.name);
+        for (const auto& o : c.overrides) std::cout << " --set " << o;
+        std::cout << '\n';
+      }
+    return 0;
+  }
   fs::create_directories(bif.common.out);
   RunnerOptions ro;
   ro.executable = fs::read_symlink("/proc/self/exe");

@@ -22,6 +22,10 @@ struct BifurcationFile {
   double tolerance = 0;          // [a] final bracket width
   int max_evaluations = 30;      // per height
   std::vector<double> heights;   // Ly [a]; the base's when not given
+  // time.t_end of an evaluation = max(base t_end, t_end_factor * |x_b - x_a| / (2 y0)):
+  // the pair closes its x-separation at the relative speed 2 y0 (shear rate 1).
+  std::optional<double> t_end_factor;
+  double t_end = 0;                   // the base's time.t_end [1/shear rate]
   // From the base configuration (with `set`):
   std::array<double, 3> size{};       // domain.size [a]
   std::array<std::int64_t, 3> cells{};  // grid.cells
@@ -34,13 +38,15 @@ BifurcationFile read_bifurcation_file(const std::filesystem::path& file,
                                       const std::optional<std::filesystem::path>& out = std::nullopt);
 
 // The run of one evaluation: domain.size.y = Ly (grid.cells.y scaled to keep
-// the wall-normal spacing), the centres' y = +y0 and -y0.
+// the wall-normal spacing), the centres' y = +y0 and -y0, and with
+// t_end_factor a time.t_end long enough for the approach.
 CaseSpec bifurcation_case(const BifurcationFile& bif, double Ly, double y0);
 
 struct BifurcateOptions {
   std::filesystem::path file;
   std::optional<std::filesystem::path> out;
   std::optional<int> jobs;
+  bool dry_run = false;  // validate and list the first evaluations, run nothing
 };
 
 // Writes ROOT/bifurcation.csv and ROOT/evaluations.csv; exit code 0 when

@@ -120,6 +120,11 @@ TEST_F(Campaign, BifurcationCasesSetHeightAndOffsets) {
   EXPECT_EQ(c.overrides, (std::vector<std::string>{"domain.size=[10.0,20.0,10.0]", "grid.cells=[16,32,16]",
                                                    "capsule[0].center=[-2.5,0.3,0.0]", "capsule[1].center=[2.5,-0.3,0.0]"}));
   EXPECT_EQ(c.name, "Ly_20__y0_0.3");
+  // With t_end_factor: t_end = max(base 10, 2 * 5 / (2 y0)).
+  const auto f = read_bifurcation_file(
+      write("f.toml", "base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.05\nt_end_factor = 2\n"));
+  EXPECT_EQ(bifurcation_case(f, 10.0, 0.1).overrides.back(), "time.t_end=50.0");
+  EXPECT_EQ(bifurcation_case(f, 10.0, 1.0).overrides.back(), "time.t_end=10.0");
 }
 
 TEST_F(Campaign, BadBifurcationFilesAreRefused) {
