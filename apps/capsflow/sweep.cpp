@@ -114,6 +114,13 @@ std::vector<SweepCase> sweep_cases(const SweepFile& sweep) {
   for (const auto& p : sweep.parameters) total *= p.values.size();
   std::vector<SweepCase> cases;
   CampaignProblems problems;
+  // A problem of the base itself is reported once, not once per case.
+  try {
+    (void)case_fingerprint(sweep.common.base, sweep.common.fixed);
+  } catch (const Error& e) {
+    problems.add(fmt::format("base {}: {}", sweep.common.base.string(), e.what()));
+    problems.throw_if_any(sweep.common.file);
+  }
   std::size_t bad = 0;
   for (std::size_t n = 0; n < total; ++n) {
     SweepCase c;
