@@ -277,7 +277,7 @@ MotionResult classify_motion(const std::vector<double>& t_all, const std::vector
     return r;
   }
 
-  // Swinging numbers of every swinging run together, tumbling of every tumbling run.
+  // The extrema of every swinging run, for the cases that need them all.
   std::vector<Event> swing_ext;
   for (const auto& run : runs)
     if (!run.tumbling) swing_ext.insert(swing_ext.end(), run.events.begin(), run.events.end());
