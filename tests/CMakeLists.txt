@@ -18,6 +18,8 @@ capsflow_test(test_loader LABEL unit SOURCES config/loader_test.cpp LIBS capsflo
 capsflow_test(test_config LABEL unit SOURCES config/config_test.cpp LIBS capsflow_config)
 capsflow_test(test_explain LABEL unit SOURCES config/explain_test.cpp LIBS capsflow_config)
 capsflow_test(test_json_writer LABEL unit SOURCES io/json_writer_test.cpp LIBS capsflow_io)
+capsflow_test(test_json_reader LABEL unit SOURCES io/json_reader_test.cpp LIBS capsflow_io)
+capsflow_test(test_csv_table LABEL unit SOURCES io/csv_table_test.cpp LIBS capsflow_io)
 capsflow_test(test_run_log LABEL unit SOURCES io/run_log_test.cpp LIBS capsflow_io)
 capsflow_test(test_run_directory LABEL unit SOURCES io/run_directory_test.cpp LIBS capsflow_io)
 capsflow_test(test_progress LABEL unit SOURCES io/progress_test.cpp LIBS capsflow_io)
@@ -25,6 +27,10 @@ capsflow_test(test_case_plan LABEL unit SOURCES apps/case_plan_test.cpp LIBS cap
 capsflow_test(test_surface_command LABEL unit SOURCES apps/surface_command_test.cpp LIBS capsflow_app)
 capsflow_test(test_cli LABEL integration SOURCES apps/cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_cli capsflow)
+capsflow_test(test_bifurcate_bisection LABEL unit SOURCES apps/bifurcate_bisection_test.cpp LIBS capsflow_app)
+capsflow_test(test_campaign LABEL unit SOURCES apps/campaign_test.cpp LIBS capsflow_app)
+capsflow_test(test_campaign_cli LABEL integration SOURCES apps/campaign_cli_test.cpp LIBS capsflow_app)
+add_dependencies(test_campaign_cli capsflow)
 
 capsflow_test(test_tri_mesh LABEL unit SOURCES mesh/tri_mesh_test.cpp LIBS capsflow_mesh)
 capsflow_test(test_geodesic LABEL unit SOURCES mesh/geodesic_test.cpp LIBS capsflow_subdivision)
@@ -41,6 +47,7 @@ capsflow_test(test_tensions LABEL unit SOURCES membrane/tensions_test.cpp LIBS c
 capsflow_test(test_ib_transfer LABEL unit SOURCES ib/transfer_test.cpp LIBS capsflow_ib OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 capsflow_test(test_taylor_deformation LABEL unit SOURCES analysis/taylor_deformation_test.cpp LIBS capsflow_analysis)
+capsflow_test(test_motion LABEL unit SOURCES analysis/motion_test.cpp LIBS capsflow_analysis)
 capsflow_test(test_simulation LABEL unit SOURCES sim/simulation_test.cpp LIBS capsflow_sim)
 capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow_sim)
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
@@ -54,3 +61,10 @@ capsflow_test(test_stop_and_kill LABEL integration SOURCES apps/stop_and_kill_te
 add_dependencies(test_stop_and_kill capsflow)
 add_subdirectory(tools)
 capsflow_test(test_membrane_output LABEL unit SOURCES sim/membrane_output_test.cpp LIBS capsflow_sim)
+
+# Campaign plot tools on synthetic tables (Debian's python3 with numpy and matplotlib).
+foreach(tool phase_diagram bifurcation)
+  add_test(NAME tools.plot_${tool} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_tools_test.py
+                                           ${PROJECT_SOURCE_DIR} ${tool})
+  set_tests_properties(tools.plot_${tool} PROPERTIES LABELS unit)
+endforeach()

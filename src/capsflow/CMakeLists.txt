@@ -9,7 +9,7 @@ add_library(capsflow_config STATIC
   config/value.cpp config/schema.cpp config/resolved.cpp config/loader.cpp config/config.cpp config/explain.cpp)
 target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
-add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
+add_library(capsflow_io STATIC io/json_writer.cpp io/json_reader.cpp io/csv_table.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
   io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp io/field_series.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5)
 
@@ -29,7 +29,7 @@ add_library(capsflow_ib STATIC ib/transfer.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 
-add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
+add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp analysis/motion.cpp)
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp sim/field_output.cpp)
