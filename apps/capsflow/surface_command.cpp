@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <numbers>
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/io/json_writer.hpp"
 #include "capsflow/mesh/geodesic.hpp"
 #include "capsflow/mesh/mesh_io.hpp"
+#include "capsflow/mesh/quality.hpp"
 #include "capsflow/mesh/shapes.hpp"
 #include "capsflow/subdivision/patch.hpp"
 #include "capsflow/subdivision/refine.hpp"
@@ -79,6 +81,11 @@ SurfaceReport surface_report(const SurfaceOptions& o) {
   r.extraordinary_vertices = mesh::extraordinary_vertex_count(topo);
   for (const auto& f : m.faces) r.irregular_elements += subdivision::extraordinary_corners(topo, f) > 0 ? 1 : 0;
   r.subdivided_elements = stencils.subdivided_elements();
+  const mesh::MeshQuality q = mesh::mesh_quality(m.faces, m.vertices);
+  r.min_angle = q.min_angle;
+  r.max_angle = q.max_angle;
+  r.max_aspect_ratio = q.max_aspect_ratio;
+  r.mean_aspect_ratio = q.mean_aspect_ratio;
   r.area = I.area;
   r.volume = I.volume;
   r.reduced_volume = I.reduced_volume;
@@ -107,6 +114,10 @@ std::string format_surface(const SurfaceOptions& o, const SurfaceReport& r, bool
         .set("extraordinary_vertices", r.extraordinary_vertices)
         .set("subdivided_elements", static_cast<std::int64_t>(r.subdivided_elements))
         .set("refined_once", r.refined_once)
+        .set("min_angle", r.min_angle)
+        .set("max_angle", r.max_angle)
+        .set("max_aspect_ratio", r.max_aspect_ratio)
+        .set("mean_aspect_ratio", r.mean_aspect_ratio)
         .set("area", r.area)
         .set("volume", r.volume)
         .set("reduced_volume", r.reduced_volume)
@@ -122,6 +133,9 @@ std::string format_surface(const SurfaceOptions& o, const SurfaceReport& r, bool
   s += fmt::format("mesh      {} vertices, {} elements, {} extraordinary vertices, {} irregular elements{}\n", r.vertices,
                    r.elements, r.extraordinary_vertices, r.irregular_elements,
                    r.refined_once ? " (refined once: adjacent extraordinary vertices)" : "");
+  s += fmt::format("quality   triangle angles {:.2f} ... {:.2f} deg, aspect ratio R/(2r) max {:.4f}, mean {:.4f} (1: equilateral)\n",
+                   r.min_angle * 180 / std::numbers::pi, r.max_angle * 180 / std::numbers::pi, r.max_aspect_ratio,
+                   r.mean_aspect_ratio);
   s += fmt::format("stencils  {} elements needed local subdivision; set-up {:.3f} s\n", r.subdivided_elements, r.setup_seconds);
   s += fmt::format("area      {:.8g} a^2\nvolume    {:.8g} a^3\nreduced volume {:.6f}\n", r.area, r.volume, r.reduced_volume);
   s += fmt::format("mean curvature H (1/R on a sphere) at the quadrature points: min {:.6f}, max {:.6f}, mean {:.6f} 1/a\n",

@@ -1,6 +1,7 @@
 #pragma once
 // `capsflow surface`: build a capsule surface and report its mesh and
-// limit-surface geometry (counts, area, volume, reduced volume, curvature).
+// limit-surface geometry (counts, triangle quality, area, volume, reduced
+// volume, curvature).
 #include <array>
 #include <string>
 
@@ -22,6 +23,8 @@ struct SurfaceReport {
   long long vertices = 0, elements = 0, irregular_elements = 0, subdivided_elements = 0;
   int extraordinary_vertices = 0;
   bool refined_once = false;  // the mesh had adjacent extraordinary vertices and was refined first
+  // Control-mesh triangles (mesh/quality.hpp): corner angles [rad], aspect ratio R / (2 r).
+  double min_angle = 0, max_angle = 0, max_aspect_ratio = 0, mean_aspect_ratio = 0;
   double area = 0, volume = 0, reduced_volume = 0;
   double mean_curvature_min = 0, mean_curvature_max = 0, mean_curvature_mean = 0;  // H, +1/R on a sphere [1/a]
   double setup_seconds = 0;

@@ -13,7 +13,7 @@ add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_director
   io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5)
 
-add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp)
+add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp mesh/quality.cpp)
 target_link_libraries(capsflow_mesh PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
 
 add_library(capsflow_subdivision STATIC

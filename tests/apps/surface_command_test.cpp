@@ -51,6 +51,26 @@ TEST(SurfaceCommand, ImportedMeshWithAdjacentExtraordinaryVerticesIsRefinedOnce)
   std::filesystem::remove(file);
 }
 
+TEST(SurfaceCommand, MeshQualityOfSphereAndBiconcaveCell) {
+  // The geodesic sphere's triangles are nearly equilateral; the Evans-Fung map
+  // flattens them, and the report says by how much (docs/rbc.md). Catches a
+  // quality that is not computed, or not on the mapped mesh.
+  SurfaceOptions o;
+  o.level = 3;
+  const SurfaceReport sphere = surface_report(o);
+  o.shape = "biconcave";
+  const SurfaceReport cell = surface_report(o);
+  EXPECT_LT(sphere.max_aspect_ratio, 1.2);
+  EXPECT_GT(sphere.min_angle, 50 * std::numbers::pi / 180);
+  EXPECT_GT(cell.max_aspect_ratio, sphere.max_aspect_ratio);
+  EXPECT_LT(cell.max_aspect_ratio, 2.0);
+  EXPECT_GT(cell.min_angle, 20 * std::numbers::pi / 180);
+  EXPECT_GE(cell.mean_aspect_ratio, 1.0);
+  const std::string json = format_surface(o, cell, true);
+  for (const char* key : {"min_angle", "max_angle", "max_aspect_ratio", "mean_aspect_ratio"})
+    EXPECT_NE(json.find(std::string("\"") + key + "\":"), std::string::npos) << key;
+}
+
 TEST(SurfaceCommand, BadInput) {
   SurfaceOptions o;
   o.shape = "cube";

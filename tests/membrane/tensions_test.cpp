@@ -42,6 +42,22 @@ TEST(Tensions, EquibiaxialClosedForms) {
   EXPECT_NEAR(principal_tensions(Skalak{1.0, 10.0}, 1.2, 1.2).T1, 15.899840, 1e-6);  // validation notes 1
 }
 
+TEST(Tensions, SkalakClosedFormForAnyStretch) {
+  // Skalak (method notes 7.3), tensions in G_s: T1 = (l1 / l2)(l1^2 - 1 + C l2^2 (l1^2 l2^2 - 1)), T2 by
+  // symmetry; uniaxial stretch with a free edge (T2 = 0) and equibiaxial stretch are its special cases.
+  for (double C : {1.0, 10.0, 100.0})
+    for (double l1 : {0.8, 1.05, 1.3})
+      for (double l2 : {0.9, 1.0, 1.2}) {
+        const Tensions t = principal_tensions(Skalak{1.0, C}, l1, l2);
+        const double a = l1 * l1 * l2 * l2 - 1;
+        EXPECT_NEAR(t.T1, l1 / l2 * (l1 * l1 - 1 + C * l2 * l2 * a), 1e-12 * (1 + C));
+        EXPECT_NEAR(t.T2, l2 / l1 * (l2 * l2 - 1 + C * l1 * l1 * a), 1e-12 * (1 + C));
+      }
+  // Uniaxial: at the free lateral stretch T2 = 0 means l2^2 - 1 + C l1^2 (l1^2 l2^2 - 1) = 0.
+  const double C = 10, l1 = 1.5, l2 = free_lateral_stretch(Skalak{1.0, C}, l1);
+  EXPECT_NEAR(l2 * l2 - 1 + C * l1 * l1 * (l1 * l1 * l2 * l2 - 1), 0.0, 1e-12);
+}
+
 TEST(Tensions, SmallStrainModuli) {
   const auto nh = small_strain_moduli(NeoHookean{2.0});
   EXPECT_NEAR(nh.area, 6.0, 1e-6);

@@ -80,6 +80,12 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.bending = rd.get<double>("capsule", "bending", i);
   c.viscosity_ratio = rd.get<double>("capsule", "viscosity_ratio", i);
   c.center = rd.get<Real3>("capsule", "center", i);
+  if (auto ls = rd.optional<std::string>("capsule", "length_scale", i)) c.length_scale = parse_enum(*ls, length_scale_names);
+  c.reference_shape = parse_enum(rd.get<std::string>("capsule", "reference_shape", i), reference_shape_names);
+  c.reference_aspect = rd.optional<double>("capsule", "reference_aspect", i);
+  c.bending_reference = parse_enum(rd.get<std::string>("capsule", "bending_reference", i), bending_reference_names);
+  c.reference_mean_curvature = rd.optional<double>("capsule", "reference_mean_curvature", i);
+  c.inclination = rd.get<double>("capsule", "inclination", i);
   return c;
 }
 
@@ -109,12 +115,17 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
 }
 
 // The smallest distance from the centroid to the membrane, for the wall check
-// (exact for sphere and axis-aligned ellipsoid; the biconcave disc is thinnest
-// at its centre but may be tilted, so only the centroid itself is checked).
+// (exact for sphere and for an ellipsoid rotated by the inclination about z:
+// its half-extent along y is sqrt(a^2 sin^2 + b^2 cos^2); the biconcave disc is
+// thinnest at its centre, so only the centroid itself is checked).
 std::optional<double> half_thickness_along_y(const CapsuleConfig& c) {
   switch (c.shape) {
     case Shape::sphere: return 1.0;
-    case Shape::ellipsoid: return c.axes ? std::optional<double>((*c.axes)[1]) : std::nullopt;
+    case Shape::ellipsoid: {
+      if (!c.axes) return std::nullopt;
+      const double s = std::sin(c.inclination), co = std::cos(c.inclination);
+      return std::sqrt((*c.axes)[0] * (*c.axes)[0] * s * s + (*c.axes)[1] * (*c.axes)[1] * co * co);
+    }
     case Shape::biconcave: return 0.0;
   }
   return std::nullopt;
@@ -166,6 +177,9 @@ const char* to_string(MeshBase v) { return enum_name(v, base_names); }
 const char* to_string(Scheme v) { return enum_name(v, scheme_names); }
 const char* to_string(Law v) { return enum_name(v, law_names); }
 const char* to_string(BendingForceChoice v) { return enum_name(v, bending_force_names); }
+const char* to_string(LengthScale v) { return enum_name(v, length_scale_names); }
+const char* to_string(ReferenceShape v) { return enum_name(v, reference_shape_names); }
+const char* to_string(BendingReference v) { return enum_name(v, bending_reference_names); }
 
 std::map<std::string, std::vector<std::string>> enum_choices() {
   return {{"capsule.shape", enum_names(shape_names)},
@@ -173,6 +187,9 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"capsule.scheme", enum_names(scheme_names)},
           {"capsule.law", enum_names(law_names)},
           {"capsule.bending_force", enum_names(bending_force_names)},
+          {"capsule.length_scale", enum_names(length_scale_names)},
+          {"capsule.reference_shape", enum_names(reference_shape_names)},
+          {"capsule.bending_reference", enum_names(bending_reference_names)},
           {"flow.initial", enum_names(initial_flow_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)}};
 }

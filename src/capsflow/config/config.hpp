@@ -20,6 +20,9 @@ enum class MeshBase { icosahedron, octahedron };
 enum class Scheme { modified_loop, loop, paper };
 enum class Law { neo_hookean, skalak, shell };
 enum class BendingForceChoice { exact, paper };
+enum class LengthScale { volume, area, rim };
+enum class ReferenceShape { initial, sphere, oblate };
+enum class BendingReference { initial, stress_free, uniform };
 
 template <class E>
 struct EnumName {
@@ -38,6 +41,13 @@ inline constexpr std::array<EnumName<Law>, 3> law_names{
     {{"neo_hookean", Law::neo_hookean}, {"skalak", Law::skalak}, {"shell", Law::shell}}};
 inline constexpr std::array<EnumName<BendingForceChoice>, 2> bending_force_names{
     {{"exact", BendingForceChoice::exact}, {"paper", BendingForceChoice::paper}}};
+inline constexpr std::array<EnumName<LengthScale>, 3> length_scale_names{
+    {{"volume", LengthScale::volume}, {"area", LengthScale::area}, {"rim", LengthScale::rim}}};
+inline constexpr std::array<EnumName<ReferenceShape>, 3> reference_shape_names{
+    {{"initial", ReferenceShape::initial}, {"sphere", ReferenceShape::sphere}, {"oblate", ReferenceShape::oblate}}};
+inline constexpr std::array<EnumName<BendingReference>, 3> bending_reference_names{
+    {{"initial", BendingReference::initial}, {"stress_free", BendingReference::stress_free},
+     {"uniform", BendingReference::uniform}}};
 
 struct DomainConfig {
   Real3 size;  // Lx, Ly, Lz [a]
@@ -96,6 +106,13 @@ struct CapsuleConfig {
   double bending;          // the paper's kappa_B / (a^2 E h)
   double viscosity_ratio;  // lambda = mu_in / mu_out
   Real3 center;            // initial centroid [a]
+  // Red-cell options (docs/rbc.md).
+  LengthScale length_scale = LengthScale::volume;  // what a is for the biconcave cell
+  ReferenceShape reference_shape = ReferenceShape::initial;  // stress-free state for in-plane strain
+  std::optional<double> reference_aspect;  // oblate reference: short / long semi-axis
+  BendingReference bending_reference = BendingReference::initial;  // where kappa_m^R comes from
+  std::optional<double> reference_mean_curvature;  // uniform kappa_m^R [1/a], -1/R on a sphere of radius R
+  double inclination = 0;  // initial rotation about z through the centroid [rad]
 
   // Ca = mu * shear rate * a / G_s = 3 G, because E h = 3 G_s for the
   // paper's thin neo-Hookean shell (method notes 7.2, 7.5).
@@ -127,6 +144,9 @@ const char* to_string(MeshBase);
 const char* to_string(Scheme);
 const char* to_string(Law);
 const char* to_string(BendingForceChoice);
+const char* to_string(LengthScale);
+const char* to_string(ReferenceShape);
+const char* to_string(BendingReference);
 
 // "section.key" -> the spellings of the enum it maps to.
 std::map<std::string, std::vector<std::string>> enum_choices();

@@ -102,6 +102,9 @@ std::vector<SectionSpec> make_schema() {
   const Condition is_ellipsoid{"shape", "ellipsoid"};
   const Condition is_skalak{"law", "skalak"};
   const Condition is_shell{"law", "shell"};
+  const Condition is_biconcave{"shape", "biconcave"};
+  const Condition is_oblate_reference{"reference_shape", "oblate"};
+  const Condition is_uniform_bending{"bending_reference", "uniform"};
   s.push_back(
       {"capsule", true,
        "One capsule per [[capsule]] table; zero or more. Lengths in units of the capsule radius a.",
@@ -141,7 +144,32 @@ std::vector<SectionSpec> make_schema() {
         {"viscosity_ratio", Kind::real, "1", "Inner over outer viscosity, lambda.", Value{1.0}, positive(), {},
          std::nullopt, false, "", ""},
         {"center", Kind::real3, "a", "Initial centroid.", Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt,
-         false, "", "x and z are periodic; y must keep the capsule inside the walls."}}});
+         false, "", "x and z are periodic; y must keep the capsule inside the walls."},
+        {"inclination", Kind::real, "rad",
+         "Initial rotation of the capsule (shape and stress-free reference) about the z axis through its centroid.",
+         Value{0.0}, {}, {}, std::nullopt, false, "",
+         "Counter-clockwise in the shear plane. The biconcave cell's symmetry axis starts along y, so its disc "
+         "lies in the x-z plane and its inclination theta starts at this angle (docs/rbc.md)."},
+        {"length_scale", Kind::choice, "", "What the length unit a is for the biconcave cell.",
+         Value{std::string("volume")}, {}, {"volume", "area", "rim"}, is_biconcave, false, "",
+         "volume: a is the radius of the sphere of equal volume (rim radius R0 = 1.38577 a); area: of equal area "
+         "(R0 = 1.19697 a); rim: a = R0. Only volume makes the paper's 74 cells fill 30 % of 16a x 16a x 4a."},
+        {"reference_shape", Kind::choice, "", "Stress-free state of the in-plane law.",
+         Value{std::string("initial")}, {}, {"initial", "sphere", "oblate"}, std::nullopt, false, "",
+         "initial: the initial shape itself (force-free at start); sphere / oblate: a sphere or oblate spheroid of "
+         "the same area and mesh connectivity (a pre-stressed initial shape; docs/rbc.md)."},
+        {"reference_aspect", Kind::real, "1", "Short over long semi-axis of the oblate stress-free spheroid.",
+         Value{0.7}, Range{0.0, 1.0, true, false}, {}, is_oblate_reference, false, "",
+         "The short axis is the biconcave cell's symmetry axis (y before the inclination). 0.7 gives a reduced "
+         "volume of 0.965, a nearly spherical spheroid as in the RBC stress-free-state studies (docs/rbc.md)."},
+        {"bending_reference", Kind::choice, "", "Where the reference mean curvature kappa_m^R of the Helfrich energy comes from.",
+         Value{std::string("initial")}, {}, {"initial", "stress_free", "uniform"}, std::nullopt, false, "",
+         "initial: the initial shape at each quadrature point (no bending moment at start); stress_free: the "
+         "reference_shape; uniform: reference_mean_curvature everywhere."},
+        {"reference_mean_curvature", Kind::real, "1/a", "Uniform reference mean curvature kappa_m^R.",
+         std::nullopt, {}, {}, is_uniform_bending, true, "",
+         "Sign as in the code: kappa_m = -1/R on a sphere of radius R (outward normal). Helfrich's spontaneous "
+         "curvature in (kappa_B/2)(2H - c0)^2 with H = +1/R on a sphere is c0 = -2 kappa_m^R; 0 is a flat reference."}}});
   return s;
 }
 

@@ -108,14 +108,23 @@ PointGradient point_gradient(const SurfaceJet& j, double w, double Jbar, const d
 
 MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int vertex_count,
                                const std::vector<Vec3>& reference, MembraneModel model)
+    : MembraneForces(stencils, vertex_count, reference, reference, model) {}
+
+MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int vertex_count,
+                               const std::vector<Vec3>& reference, const std::vector<Vec3>& bending_reference,
+                               MembraneModel model)
     : s_(stencils), model_(model), vertex_count_(vertex_count) {
-  if (static_cast<int>(reference.size()) != vertex_count)
+  if (static_cast<int>(reference.size()) != vertex_count || static_cast<int>(bending_reference.size()) != vertex_count)
     throw std::invalid_argument("MembraneForces: reference has the wrong number of control points");
   const int np = s_.point_count();
+  kappa_ref_.resize(static_cast<std::size_t>(np));
+  if (!model_.spontaneous_curvature) {
+    s_.evaluate(bending_reference, jets_);
+    for (int p = 0; p < np; ++p) kappa_ref_[p] = subdivision::point_geometry(jets_[p]).kappa_m;
+  }
   s_.evaluate(reference, jets_);
   Jbar_.resize(static_cast<std::size_t>(np));
   gbar_inv_.resize(3 * static_cast<std::size_t>(np));
-  kappa_ref_.resize(static_cast<std::size_t>(np));
   for (int p = 0; p < np; ++p) {
     const auto& j = jets_[p];
     const double g11 = dot(j.a1, j.a1), g12 = dot(j.a1, j.a2), g22 = dot(j.a2, j.a2);
@@ -124,7 +133,7 @@ MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int
     gbar_inv_[3 * p] = g22 / det;
     gbar_inv_[3 * p + 1] = -g12 / det;
     gbar_inv_[3 * p + 2] = g11 / det;
-    kappa_ref_[p] = model_.spontaneous_curvature ? *model_.spontaneous_curvature : subdivision::point_geometry(j).kappa_m;
+    if (model_.spontaneous_curvature) kappa_ref_[p] = *model_.spontaneous_curvature;
     if (model_.shell) {
       const Vec3 n = normalized(cross(j.a1, j.a2));
       shell_ref_.push_back({g11, g12, g22, dot(j.a11, n), dot(j.a12, n), dot(j.a22, n)});

@@ -21,6 +21,11 @@ class MembraneForces {
   // curvature is given, bending-reference) shape. The stencils must outlive this.
   MembraneForces(const subdivision::SurfaceStencils& stencils, int vertex_count, const std::vector<Vec3>& reference,
                  MembraneModel model);
+  // The same with a separate bending reference: kappa_m^R at each quadrature
+  // point from `bending_reference` (unless model.spontaneous_curvature is set),
+  // the in-plane (and thin-shell) reference from `reference`.
+  MembraneForces(const subdivision::SurfaceStencils& stencils, int vertex_count, const std::vector<Vec3>& reference,
+                 const std::vector<Vec3>& bending_reference, MembraneModel model);
 
   // Energy, and forces into F (resized to the vertex count).
   double compute(const std::vector<Vec3>& x, std::vector<Vec3>& F);

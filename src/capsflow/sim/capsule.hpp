@@ -3,10 +3,19 @@
 // membrane, and its current control points.
 //
 // Shapes, in units of a: sphere of radius 1; ellipsoid with the given
-// semi-axes; the Evans-Fung biconcave cell with rim radius R0 = 1/0.721622,
-// so that a is the radius of the sphere of equal volume (method notes 11; the
-// only reading under which the paper's 74 cells fill 30 % of its box). The
-// initial shape is the reference state for in-plane strain and bending.
+// semi-axes; the Evans-Fung biconcave cell with its symmetry axis along y and
+// rim radius R0 set by `length_scale` (docs/rbc.md): R0 = 1/0.721622 by
+// default, so that a is the radius of the sphere of equal volume (method
+// notes 11; the only reading under which the paper's 74 cells fill 30 % of
+// its box). The shape is then rotated by `inclination` about z through its
+// centroid and moved to `center`.
+//
+// The stress-free state of the in-plane law is the initial shape itself or,
+// by `reference_shape`, a sphere or oblate spheroid of the same limit-surface
+// area on the same connectivity (the geodesic sphere before the shape map,
+// scaled), rotated and placed like the shape. The Helfrich reference
+// curvature comes from the initial shape, from that stress-free shape, or is
+// a uniform number (`bending_reference`).
 #include <memory>
 #include <vector>
 
@@ -17,11 +26,17 @@
 
 namespace capsflow::sim {
 
+// Exact Evans-Fung integrals for rim radius R0 = 1 (docs/rbc.md).
+inline constexpr double evans_fung_area = 8.770855;    // [R0^2]
+inline constexpr double evans_fung_volume = 1.574049;  // [R0^3]
 // Rim radius of the Evans-Fung cell whose volume equals the unit sphere's.
 inline constexpr double evans_fung_rim_radius = 1.0 / 0.721622;
+// The rim radius R0 [a] for each meaning of a.
+double evans_fung_rim_radius_for(config::LengthScale scale);
 
 struct Capsule {
-  mesh::TriMesh mesh;  // connectivity and reference control points [a]
+  mesh::TriMesh mesh;  // connectivity and initial control points [a]
+  std::vector<Vec3> reference;  // control points of the stress-free state [a]
   std::unique_ptr<subdivision::SurfaceStencils> stencils;
   std::unique_ptr<membrane::MembraneForces> forces;
   std::vector<Vec3> x;       // current control points [a]
@@ -33,7 +48,13 @@ struct Capsule {
 
 // G_s = 1/Ca and kappa_B = kappa_hat / G in simulation units (membrane/model.hpp).
 membrane::MembraneModel membrane_model(const config::CapsuleConfig& c);
-mesh::TriMesh reference_mesh(const config::CapsuleConfig& c);
+// The initial control mesh, rotated and placed.
+mesh::TriMesh initial_mesh(const config::CapsuleConfig& c);
+// The stress-free control points on the connectivity of `initial`, whose limit
+// surface (by `stencils`) has the area of the initial one; `initial` itself
+// for reference_shape = "initial".
+std::vector<Vec3> stress_free_points(const config::CapsuleConfig& c, const mesh::TriMesh& initial,
+                                     const subdivision::SurfaceStencils& stencils);
 Capsule make_capsule(const config::CapsuleConfig& c);
 
 }  // namespace capsflow::sim
