@@ -8,6 +8,7 @@
 // turns the cell clockwise, theta decreasing).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -62,7 +63,8 @@ void print(const char* name, const Series& s) {
 TEST(RedCellMotion, TumblesAtLowShearAndHighViscosityRatio) {
   // G = 0.05, lambda = 5: the membrane is too stiff and the inside too viscous to tank-tread
   // (paper Fig. 10: tumbling at low G, high lambda). The disc turns over like a rigid body.
-  const Series s = run_cell(0.05, 5.0, 14.0);
+  // Measured: theta = 0.11 at t = 3.3, -0.62 at 6.7, -1.43 at 7.8, -2.66 at t = 10.
+  const Series s = run_cell(0.05, 5.0, 10.0);
   print("tumbling (G = 0.05, lambda = 5)", s);
   EXPECT_LT(s.theta.back(), -pi / 2) << "unwrapped theta has passed -pi/2";
   for (std::size_t i = 1; i < s.theta.size(); ++i) EXPECT_LE(s.theta[i], s.theta[i - 1] + 0.02) << "t = " << s.t[i];
@@ -71,11 +73,15 @@ TEST(RedCellMotion, TumblesAtLowShearAndHighViscosityRatio) {
 TEST(RedCellMotion, SwingsAtHighShearAndLowViscosityRatio) {
   // G = 0.5, lambda = 0.5: the membrane tank-treads and theta settles to oscillate about a
   // positive mean (paper Fig. 10: swinging at high G, low lambda).
+  // Measured: theta falls from pi/4 to 0.246 at t = 5, then rises again to 0.41 at t = 10.
   const Series s = run_cell(0.5, 0.5, 10.0);
   print("swinging (G = 0.5, lambda = 0.5)", s);
+  double lowest = pi;
   for (std::size_t i = 0; i < s.t.size(); ++i)
     if (s.t[i] > 3.0) {
       EXPECT_GT(s.theta[i], 0.0) << "t = " << s.t[i];
       EXPECT_LT(s.theta[i], pi / 2) << "t = " << s.t[i];
+      lowest = std::min(lowest, s.theta[i]);
     }
+  EXPECT_GT(s.theta.back(), lowest + 0.05) << "theta turns back up: a swing, not a slow tumble";
 }
