@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "capsflow/sim/capsule.hpp"
+
 namespace capsflow::app {
 
 using config::Shape;
@@ -28,12 +30,19 @@ std::optional<double> capsule_volume(const config::CapsuleConfig& c) {
   constexpr double four_thirds_pi = 4.0 / 3.0 * std::numbers::pi;
   if (c.shape == Shape::sphere) return four_thirds_pi;
   if (c.shape == Shape::ellipsoid && c.axes) return four_thirds_pi * (*c.axes)[0] * (*c.axes)[1] * (*c.axes)[2];
-  return std::nullopt;  // biconcave: depends on the length-scale convention of the RBC issue
+  // Biconcave: V = 1.574049 R0^3 with R0 from the length scale (4 pi / 3 for "volume"; docs/rbc.md).
+  const double R0 = sim::evans_fung_rim_radius_for(c.length_scale);
+  return sim::evans_fung_volume * R0 * R0 * R0;
 }
 
 std::optional<double> half_height(const config::CapsuleConfig& c) {
   if (c.shape == Shape::sphere) return 1.0;
-  if (c.shape == Shape::ellipsoid && c.axes) return (*c.axes)[1];
+  if (c.shape == Shape::ellipsoid && c.axes) {  // rotated: sqrt(sum_k R_yk^2 s_k^2)
+    const auto R = c.rotation();
+    double h2 = 0;
+    for (int k = 0; k < 3; ++k) h2 += R[1][k] * R[1][k] * (*c.axes)[k] * (*c.axes)[k];
+    return std::sqrt(h2);
+  }
   return std::nullopt;
 }
 
@@ -120,6 +129,21 @@ std::string describe(const config::Config& cfg, const CasePlan& plan) {
                      config::to_string(c.scheme), config::to_string(c.law), c.G, c.Ca(), c.bending, c.bending_over_Gs(),
                      c.viscosity_ratio);
     if (c.area_dilation) s += fmt::format("      Skalak C = {:.6g}\n", *c.area_dilation);
+    if (c.shape == Shape::biconcave)
+      s += fmt::format("      a = {}: rim radius R0 = {:.6g} a\n",
+                       c.length_scale == config::LengthScale::volume ? "radius of the sphere of equal volume"
+                       : c.length_scale == config::LengthScale::area ? "radius of the sphere of equal area"
+                                                                     : "the rim radius",
+                       sim::evans_fung_rim_radius_for(c.length_scale));
+    if (c.reference_shape != config::ReferenceShape::initial || c.bending_reference != config::BendingReference::initial) {
+      s += fmt::format("      stress-free state: {}", config::to_string(c.reference_shape));
+      if (c.reference_aspect) s += fmt::format(" (aspect {:.6g})", *c.reference_aspect);
+      s += fmt::format("; bending reference: {}", config::to_string(c.bending_reference));
+      if (c.reference_mean_curvature) s += fmt::format(" (kappa_m^R = {:.6g} 1/a)", *c.reference_mean_curvature);
+      s += "\n";
+    }
+    if (c.inclination != 0.0 || c.orientation != config::Real3{0.0, 0.0, 0.0})
+      s += fmt::format("      orientation {} rad, then inclination {:.6g} rad about z\n", vec3(c.orientation), c.inclination);
     if (c.thickness) s += fmt::format("      shell thickness h = {:.6g} a\n", *c.thickness);
     if (c.bending_force == config::BendingForceChoice::paper)
       s += "      bending force: the paper's (not the energy gradient; for comparison only)\n";

@@ -61,8 +61,18 @@ TEST(CasePlan, WarnsAboutUnresolvedSetUps) {
   EXPECT_TRUE(has_warning(plan_of("[grid]\ncells = [16, 16, 16]\n"), "fewer than 2 cells"));
 }
 
-TEST(CasePlan, VolumeFractionUnknownForBiconcave) {
-  EXPECT_FALSE(plan_of("[[capsule]]\nshape = \"biconcave\"\n").volume_fraction.has_value());
+TEST(CasePlan, VolumeFractionOfBiconcaveCellsFollowsTheLengthScale) {
+  // The paper's suspension: 74 cells in 16a x 16a x 4a fill 30 % only with the volume-equivalent
+  // radius (74 (4 pi / 3) / 1024 = 0.3027); with a = R0 they would fill 11.4 % (docs/rbc.md).
+  std::string cells = "[domain]\nsize = [16.0, 16.0, 4.0]\n";
+  std::string rim = cells;
+  for (int i = 0; i < 74; ++i) {
+    cells += "[[capsule]]\nshape = \"biconcave\"\n";
+    rim += "[[capsule]]\nshape = \"biconcave\"\nlength_scale = \"rim\"\n";
+  }
+  // R0 = 1 / 0.721622 carries 6 digits: the volume is 4 pi / 3 to 8e-7.
+  EXPECT_NEAR(*plan_of(cells).volume_fraction, 74 * 4.0 / 3.0 * std::numbers::pi / 1024, 1e-6);
+  EXPECT_NEAR(*plan_of(rim).volume_fraction, 74 * 1.574049 / 1024, 1e-12);
   const auto p = plan_of("[[capsule]]\nshape = \"ellipsoid\"\naxes = [2, 1, 0.5]\n");
   EXPECT_NEAR(*p.volume_fraction, 4.0 / 3.0 * std::numbers::pi / 1000.0, 1e-15);
 }

@@ -216,6 +216,30 @@ TEST(RedCell, InclinationRotatesShapeAndReferenceAboutZ) {
   EXPECT_NEAR(tilted.forces->last_in_plane_energy() / flat.forces->last_in_plane_energy(), 1.0, 1e-12);
 }
 
+TEST(RedCell, OrientationIsARotationVectorBeforeTheInclination) {
+  // [0, 0, t] equals inclination t; a quarter turn about x puts the cell's axis along z (the disc
+  // in the shear plane, theta then that of a disc diameter in x-y: 0); about z after x.
+  const auto points = [](const std::vector<std::string>& o) { return sim::make_capsule(capsule(o)).x; };
+  const auto a = points(cell({"capsule[0].inclination=0.4"})), b = points(cell({"capsule[0].orientation=[0.0, 0.0, 0.4]"}));
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT(norm(a[i] - b[i]), 1e-13);
+  const auto flat = points(cell({"capsule[0].orientation=[1.5707963267948966, 0.0, 0.0]", "capsule[0].length_scale=rim"}));
+  double zmax = 0, ymax = 0;
+  for (const auto& p : flat) zmax = std::max(zmax, std::abs(p.z)), ymax = std::max(ymax, std::abs(p.y));
+  EXPECT_LT(zmax, 0.34) << "thin along z: half-thickness at most 0.328 R0";
+  EXPECT_NEAR(ymax, 1.0, 1e-12);
+  // Composition order: x quarter turn, then z: the axis (z after the first turn) stays along z.
+  const auto both = points(cell({"capsule[0].orientation=[1.5707963267948966, 0.0, 0.0]", "capsule[0].inclination=0.7",
+                                 "capsule[0].length_scale=rim"}));
+  double zmax2 = 0;
+  for (const auto& p : both) zmax2 = std::max(zmax2, std::abs(p.z));
+  EXPECT_NEAR(zmax2, zmax, 1e-12);
+  // The wall check knows the rotated ellipsoid: semi-axis 3 along y after a quarter turn about z.
+  EXPECT_THROW(capsule({"domain.size=[10.0, 5.0, 10.0]", "capsule[0].shape=ellipsoid", "capsule[0].axes=[3.0, 1.0, 1.0]",
+                        "capsule[0].orientation=[0.0, 0.0, 1.5707963267948966]"}),
+               ConfigError);
+  EXPECT_NO_THROW(capsule({"domain.size=[10.0, 5.0, 10.0]", "capsule[0].shape=ellipsoid", "capsule[0].axes=[3.0, 1.0, 1.0]"}));
+}
+
 TEST(RedCell, ConditionalKeys) {
   // Each key is refused where it means nothing, and a uniform bending reference needs its value.
   EXPECT_THROW(capsule({"capsule[0].length_scale=area"}), ConfigError);  // sphere

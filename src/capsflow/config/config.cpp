@@ -86,6 +86,7 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.bending_reference = parse_enum(rd.get<std::string>("capsule", "bending_reference", i), bending_reference_names);
   c.reference_mean_curvature = rd.optional<double>("capsule", "reference_mean_curvature", i);
   c.inclination = rd.get<double>("capsule", "inclination", i);
+  c.orientation = rd.get<Real3>("capsule", "orientation", i);
   return c;
 }
 
@@ -115,16 +116,18 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
 }
 
 // The smallest distance from the centroid to the membrane, for the wall check
-// (exact for sphere and for an ellipsoid rotated by the inclination about z:
-// its half-extent along y is sqrt(a^2 sin^2 + b^2 cos^2); the biconcave disc is
-// thinnest at its centre, so only the centroid itself is checked).
+// (exact for sphere and for a rotated ellipsoid: its half-extent along y is
+// sqrt(sum_k R_yk^2 s_k^2) for semi-axes s_k; the biconcave disc is thinnest
+// at its centre, so only the centroid itself is checked).
 std::optional<double> half_thickness_along_y(const CapsuleConfig& c) {
   switch (c.shape) {
     case Shape::sphere: return 1.0;
     case Shape::ellipsoid: {
       if (!c.axes) return std::nullopt;
-      const double s = std::sin(c.inclination), co = std::cos(c.inclination);
-      return std::sqrt((*c.axes)[0] * (*c.axes)[0] * s * s + (*c.axes)[1] * (*c.axes)[1] * co * co);
+      const auto R = c.rotation();
+      double h2 = 0;
+      for (int k = 0; k < 3; ++k) h2 += R[1][k] * R[1][k] * (*c.axes)[k] * (*c.axes)[k];
+      return std::sqrt(h2);
     }
     case Shape::biconcave: return 0.0;
   }
@@ -159,6 +162,26 @@ void check_cross_keys(const Config& cfg) {
 }
 
 }  // namespace
+
+std::array<Real3, 3> CapsuleConfig::rotation() const {
+  // Rodrigues: R(v) = cos t I + sin t [k]x + (1 - cos t) k k^T, k = v / t, t = |v|.
+  const auto& v = orientation;
+  const double t = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  std::array<Real3, 3> Ro{Real3{1, 0, 0}, Real3{0, 1, 0}, Real3{0, 0, 1}};
+  if (t > 0) {
+    const double k[3] = {v[0] / t, v[1] / t, v[2] / t}, c = std::cos(t), s = std::sin(t);
+    const double cross[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Ro[i][j] = (i == j ? c : 0.0) + s * cross[i][j] + (1 - c) * k[i] * k[j];
+  }
+  const double c = std::cos(inclination), s = std::sin(inclination);
+  const double Rz[3][3] = {{c, -s, 0}, {s, c, 0}, {0, 0, 1}};
+  std::array<Real3, 3> R{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) R[i][j] += Rz[i][k] * Ro[k][j];
+  return R;
+}
 
 Config build(const ResolvedConfig& resolved) {
   Config cfg = read_all(resolved, nullptr);

@@ -113,12 +113,17 @@ struct CapsuleConfig {
   BendingReference bending_reference = BendingReference::initial;  // where kappa_m^R comes from
   std::optional<double> reference_mean_curvature;  // uniform kappa_m^R [1/a], -1/R on a sphere of radius R
   double inclination = 0;  // initial rotation about z through the centroid [rad]
+  Real3 orientation{};     // rotation vector (axis times angle) applied before the inclination [rad]
 
   // Ca = mu * shear rate * a / G_s = 3 G, because E h = 3 G_s for the
   // paper's thin neo-Hookean shell (method notes 7.2, 7.5).
   double Ca() const { return 3.0 * G; }
   // Bending modulus in units of G_s a^2: kappa_B / (a^2 G_s) = 3 kappa_hat.
   double bending_over_Gs() const { return 3.0 * bending; }
+  // The initial rotation of the shape and its reference about the centroid:
+  // R = R_z(inclination) R(orientation), R(v) the rotation by |v| about v / |v|
+  // (Rodrigues). Row-major.
+  std::array<Real3, 3> rotation() const;
 };
 
 struct Config {

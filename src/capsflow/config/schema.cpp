@@ -150,6 +150,11 @@ std::vector<SectionSpec> make_schema() {
          Value{0.0}, {}, {}, std::nullopt, false, "",
          "Counter-clockwise in the shear plane. The biconcave cell's symmetry axis starts along y, so its disc "
          "lies in the x-z plane and its inclination theta starts at this angle (docs/rbc.md)."},
+        {"orientation", Kind::real3, "rad",
+         "Rotation vector (axis times angle) turning the capsule about its centroid before the inclination.",
+         Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt, false, "",
+         "E.g. [1.5707963267948966, 0, 0] turns the biconcave cell's axis from y to z (the disc in the shear "
+         "plane); [0, 0, t] is the same as inclination = t."},
         {"length_scale", Kind::choice, "", "What the length unit a is for the biconcave cell.",
          Value{std::string("volume")}, {}, {"volume", "area", "rim"}, is_biconcave, false, "",
          "volume: a is the radius of the sphere of equal volume (rim radius R0 = 1.38577 a); area: of equal area "

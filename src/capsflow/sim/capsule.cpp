@@ -84,11 +84,14 @@ mesh::TriMesh local_reference(const config::CapsuleConfig& c) {
   return biconcave ? axis_along_y(r) : r;
 }
 
-// Rotation by the inclination about z, then translation to the centre.
+// Rotation (orientation, then inclination about z), then translation to the centre.
 void place(const config::CapsuleConfig& c, std::vector<Vec3>& points) {
-  const double co = std::cos(c.inclination), s = std::sin(c.inclination);
+  const auto R = c.rotation();
   const Vec3 centre{c.center[0], c.center[1], c.center[2]};
-  for (auto& p : points) p = Vec3{co * p.x - s * p.y, s * p.x + co * p.y, p.z} + centre;
+  for (auto& p : points)
+    p = Vec3{R[0][0] * p.x + R[0][1] * p.y + R[0][2] * p.z, R[1][0] * p.x + R[1][1] * p.y + R[1][2] * p.z,
+             R[2][0] * p.x + R[2][1] * p.y + R[2][2] * p.z} +
+        centre;
 }
 
 double limit_area(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& points) {
@@ -113,14 +116,7 @@ std::vector<Vec3> stress_free_points(const config::CapsuleConfig& c, const mesh:
   mesh::TriMesh r = prepared(c, local_reference(c));
   // Equal area of the discrete limit surfaces (exactly, not only as h -> 0):
   // the cell's membrane is the reference one, rearranged without net dilation.
-  std::vector<Vec3> local = initial.vertices;
-  const double co = std::cos(c.inclination), s = std::sin(c.inclination);
-  const Vec3 centre{c.center[0], c.center[1], c.center[2]};
-  for (auto& p : local) {  // undo place()
-    const Vec3 q = p - centre;
-    p = {co * q.x + s * q.y, -s * q.x + co * q.y, q.z};
-  }
-  const double scale = std::sqrt(limit_area(stencils, local) / limit_area(stencils, r.vertices));
+  const double scale = std::sqrt(limit_area(stencils, initial.vertices) / limit_area(stencils, r.vertices));
   for (auto& p : r.vertices) p = scale * p;
   place(c, r.vertices);
   return r.vertices;
