@@ -108,7 +108,7 @@ TEST(Indicator, SphereAndBiconcaveCellAtTwoGridSizes) {
     std::printf("%d^3: biconcave volume error %.3e, I(centre) = %.4f, max |I| beyond 2h %.2e, I in [%.4f, %.4f]\n", n,
                 c.volume_error, c.centre, c.far_outside, c.min, c.max);
     // Measured: sphere 1e-14 (the sum of I h^3 is (1/3) sum x_q . n_q dA_q exactly, the kernel
-    // reproducing linear functions), biconcave -2.3e-4 at both sizes (falls with the surface mesh,
+    // reproducing linear functions), biconcave 5.8e-5 at both sizes (-2.3e-4 with its axis along z) (falls with the surface mesh,
     // so the surface quadrature, not the grid); I(centre) within 1e-3 of 1;
     // |I| < 3.2e-3 beyond 2h; the raw I stays within [-0.003, 1.003].
     EXPECT_LT(std::abs(s.volume_error), 1e-3);
