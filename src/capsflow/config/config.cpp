@@ -80,6 +80,13 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.bending = rd.get<double>("capsule", "bending", i);
   c.viscosity_ratio = rd.get<double>("capsule", "viscosity_ratio", i);
   c.center = rd.get<Real3>("capsule", "center", i);
+  if (auto ls = rd.optional<std::string>("capsule", "length_scale", i)) c.length_scale = parse_enum(*ls, length_scale_names);
+  c.reference_shape = parse_enum(rd.get<std::string>("capsule", "reference_shape", i), reference_shape_names);
+  c.reference_aspect = rd.optional<double>("capsule", "reference_aspect", i);
+  c.bending_reference = parse_enum(rd.get<std::string>("capsule", "bending_reference", i), bending_reference_names);
+  c.reference_mean_curvature = rd.optional<double>("capsule", "reference_mean_curvature", i);
+  c.inclination = rd.get<double>("capsule", "inclination", i);
+  c.orientation = rd.get<Real3>("capsule", "orientation", i);
   return c;
 }
 
@@ -113,12 +120,19 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
 }
 
 // The smallest distance from the centroid to the membrane, for the wall check
-// (exact for sphere and axis-aligned ellipsoid; the biconcave disc is thinnest
-// at its centre but may be tilted, so only the centroid itself is checked).
+// (exact for sphere and for a rotated ellipsoid: its half-extent along y is
+// sqrt(sum_k R_yk^2 s_k^2) for semi-axes s_k; the biconcave disc is thinnest
+// at its centre, so only the centroid itself is checked).
 std::optional<double> half_thickness_along_y(const CapsuleConfig& c) {
   switch (c.shape) {
     case Shape::sphere: return 1.0;
-    case Shape::ellipsoid: return c.axes ? std::optional<double>((*c.axes)[1]) : std::nullopt;
+    case Shape::ellipsoid: {
+      if (!c.axes) return std::nullopt;
+      const auto R = c.rotation();
+      double h2 = 0;
+      for (int k = 0; k < 3; ++k) h2 += R[1][k] * R[1][k] * (*c.axes)[k] * (*c.axes)[k];
+      return std::sqrt(h2);
+    }
     case Shape::biconcave: return 0.0;
   }
   return std::nullopt;
@@ -153,6 +167,26 @@ void check_cross_keys(const Config& cfg) {
 
 }  // namespace
 
+std::array<Real3, 3> CapsuleConfig::rotation() const {
+  // Rodrigues: R(v) = cos t I + sin t [k]x + (1 - cos t) k k^T, k = v / t, t = |v|.
+  const auto& v = orientation;
+  const double t = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  std::array<Real3, 3> Ro{Real3{1, 0, 0}, Real3{0, 1, 0}, Real3{0, 0, 1}};
+  if (t > 0) {
+    const double k[3] = {v[0] / t, v[1] / t, v[2] / t}, c = std::cos(t), s = std::sin(t);
+    const double cross[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Ro[i][j] = (i == j ? c : 0.0) + s * cross[i][j] + (1 - c) * k[i] * k[j];
+  }
+  const double c = std::cos(inclination), s = std::sin(inclination);
+  const double Rz[3][3] = {{c, -s, 0}, {s, c, 0}, {0, 0, 1}};
+  std::array<Real3, 3> R{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) R[i][j] += Rz[i][k] * Ro[k][j];
+  return R;
+}
+
 Config build(const ResolvedConfig& resolved) {
   Config cfg = read_all(resolved, nullptr);
   check_cross_keys(cfg);
@@ -170,6 +204,9 @@ const char* to_string(MeshBase v) { return enum_name(v, base_names); }
 const char* to_string(Scheme v) { return enum_name(v, scheme_names); }
 const char* to_string(Law v) { return enum_name(v, law_names); }
 const char* to_string(BendingForceChoice v) { return enum_name(v, bending_force_names); }
+const char* to_string(LengthScale v) { return enum_name(v, length_scale_names); }
+const char* to_string(ReferenceShape v) { return enum_name(v, reference_shape_names); }
+const char* to_string(BendingReference v) { return enum_name(v, bending_reference_names); }
 
 std::map<std::string, std::vector<std::string>> enum_choices() {
   return {{"capsule.shape", enum_names(shape_names)},
@@ -177,6 +214,9 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"capsule.scheme", enum_names(scheme_names)},
           {"capsule.law", enum_names(law_names)},
           {"capsule.bending_force", enum_names(bending_force_names)},
+          {"capsule.length_scale", enum_names(length_scale_names)},
+          {"capsule.reference_shape", enum_names(reference_shape_names)},
+          {"capsule.bending_reference", enum_names(bending_reference_names)},
           {"flow.initial", enum_names(initial_flow_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)},
           {"output.fields", enum_names(field_region_names)}};
