@@ -26,7 +26,7 @@ MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::
   for (const auto& c : capsules) {
     topology_.push_back(std::make_unique<mesh::Topology>(c.mesh.faces, static_cast<int>(c.mesh.vertices.size())));
     reference_jets_.emplace_back();
-    c.stencils->evaluate(c.mesh.vertices, reference_jets_.back());  // the stress-free shape
+    c.stencils->evaluate(c.reference, reference_jets_.back());  // the stress-free shape
     if (refine_ > 0 && c.stencils->mode() != subdivision::Evaluation::paper) {
       const mesh::TriMesh r = refined(c.mesh, c.stencils->mode(), refine_);
       refined_topology_.push_back(std::make_unique<mesh::Topology>(r.faces, static_cast<int>(r.vertices.size())));

@@ -137,7 +137,8 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     std::vector<subdivision::SurfaceJet> jets;
     c.stencils->evaluate(c.x, jets);
     initial_volume_.push_back(subdivision::integrate(*c.stencils, jets).volume);
-    reference_jets_.push_back(jets);  // the initial shape is the reference state
+    reference_jets_.emplace_back();
+    c.stencils->evaluate(c.reference, reference_jets_.back());  // the stress-free state (sim/capsule.hpp)
     marker_.push_back(choose_marker(c.x));
     phase_.push_back(marker_angle(c.x[marker_.back()], mean_point(c.x)));
   }
