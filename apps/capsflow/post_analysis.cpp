@@ -1,14 +1,14 @@
 #include "post_analysis.hpp"
 
+#include "pair_summary.hpp"
+
 namespace capsflow::app {
 
 void add_run_analyses(const std::filesystem::path& run_dir, const config::Config& cfg,
                       std::vector<io::JsonObject>& capsules, io::JsonObject& summary) {
   // Per-capsule motion (analysis/motion) and pair trajectories (analysis/trajectory) hook in here.
-  (void)run_dir;
-  (void)cfg;
   (void)capsules;
-  (void)summary;
+  add_pair_summary(run_dir, cfg, summary);
 }
 
 }  // namespace capsflow::app

@@ -21,6 +21,7 @@
 #include "capsflow/io/run_directory.hpp"
 #include "capsflow/io/run_log.hpp"
 #include "case_plan.hpp"
+#include "contact_output.hpp"
 #include "post_analysis.hpp"
 #include "commands.hpp"
 
@@ -164,6 +165,7 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
     const bool on_schedule = s.steps() % cfg.output.every == 0;
     truncate_series(dir.file("capsules.csv"), s.time(), on_schedule);
     truncate_series(dir.file("fluid.csv"), s.time(), on_schedule);
+    if (fs::exists(dir.file("contacts.csv"))) truncate_series(dir.file("contacts.csv"), s.time(), on_schedule);
   }
   const auto mode = resumed ? std::ios::app : std::ios::trunc;
   std::ofstream caps(dir.file("capsules.csv"), std::ios::out | mode), fl(dir.file("fluid.csv"), std::ios::out | mode);
@@ -175,6 +177,7 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
   // A resumed run keeps the earlier snapshots up to the last one of the schedule.
   const long every_m = std::max<long>(1, static_cast<long>(cfg.output.membranes_every));
   sim::MembraneOutput membranes(dir.path(), s.capsules(), resumed ? (s.steps() / every_m) * every_m : -1);
+  ContactOutput contacts(cfg, dir.path(), log, resumed);  // contacts.csv, overlap checks (two or more capsules)
   const std::string fingerprint = cfg.resolved.continuation_fingerprint();
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
@@ -193,6 +196,7 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
   };
   if (!resumed) {
     output();
+    contacts.after_step(s, true);
     if (cfg.output.membranes_every > 0) membranes.write(s.steps(), s.time(), s.capsules());
   }
   auto last_checkpoint = std::chrono::steady_clock::now();
@@ -200,6 +204,7 @@ void run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Ru
     s.step();
     const bool last = s.steps() == s.total_steps();
     if (s.steps() % cfg.output.every == 0 || last) output();
+    contacts.after_step(s, s.steps() % cfg.output.every == 0 || last);
     if (cfg.output.membranes_every > 0 && (s.steps() % cfg.output.membranes_every == 0 || last))
       membranes.write(s.steps(), s.time(), s.capsules());
     const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() / 60.0;

@@ -29,9 +29,9 @@ add_library(capsflow_ib STATIC ib/transfer.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 
-add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
-target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
+add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp analysis/trajectory.cpp)
+target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options fmt::fmt)
 
-add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp)
+add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp sim/contact.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)

@@ -101,6 +101,10 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.output.membranes_every = rd.get<std::int64_t>("output", "membranes_every");
   cfg.checkpoint.every = rd.get<std::int64_t>("checkpoint", "every");
   cfg.checkpoint.minutes = rd.get<double>("checkpoint", "minutes");
+  cfg.contact.every = rd.get<std::int64_t>("contact", "every");
+  cfg.contact.range = rd.get<double>("contact", "range");
+  cfg.contact.on_overlap = parse_enum(rd.get<std::string>("contact", "on_overlap"), overlap_action_names);
+  if (auto g = rd.raw("contact", "min_gap_warning"); std::holds_alternative<double>(g)) cfg.contact.min_gap_warning = std::get<double>(g);
   auto it = r.arrays.find("capsule");
   const int n = it == r.arrays.end() ? 0 : static_cast<int>(it->second.size());
   for (int i = 0; i < n; ++i) cfg.capsules.push_back(read_capsule(rd, i));
@@ -174,6 +178,7 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"capsule.law", enum_names(law_names)},
           {"capsule.bending_force", enum_names(bending_force_names)},
           {"flow.initial", enum_names(initial_flow_names)},
+          {"contact.on_overlap", enum_names(overlap_action_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)}};
 }
 

@@ -82,6 +82,17 @@ struct CheckpointConfig {
   double minutes;      // wall-clock minutes; 0 = not by the clock
 };
 
+enum class OverlapAction { stop, warn };
+inline constexpr std::array<EnumName<OverlapAction>, 2> overlap_action_names{
+    {{"stop", OverlapAction::stop}, {"warn", OverlapAction::warn}}};
+
+struct ContactConfig {
+  std::int64_t every = 10;                // steps between overlap checks
+  double range = 1.0;                     // pairs closer than this are measured [a]
+  OverlapAction on_overlap = OverlapAction::stop;
+  std::optional<double> min_gap_warning;  // [a]; nullopt = the smallest grid spacing; 0 = never
+};
+
 struct CapsuleConfig {
   Shape shape;
   std::optional<Real3> axes;  // ellipsoid semi-axes [a]
@@ -112,6 +123,7 @@ struct Config {
   TimeConfig time;
   OutputConfig output;
   CheckpointConfig checkpoint;
+  ContactConfig contact;
   std::vector<CapsuleConfig> capsules;
   ResolvedConfig resolved;  // what the typed values came from, with origins
 };

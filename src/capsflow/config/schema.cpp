@@ -99,6 +99,21 @@ std::vector<SectionSpec> make_schema() {
                 {"minutes", Kind::real, "min", "Wall-clock minutes between two checkpoints; 0: only by steps and at the end.",
                  Value{30.0}, non_negative(), {}, std::nullopt, false, "", ""}}});
 
+  s.push_back({"contact", false,
+               "Near-contact and overlap checks between capsules (only with two or more capsules; docs/pairs.md).",
+               {{"every", Kind::integer, "steps", "Steps between two overlap checks (output steps are always checked).",
+                 Value{std::int64_t{10}}, closed(1, 1e12), {}, std::nullopt, false, "",
+                 "A marker moves at most half a grid cell per step, so an overlap found by a check is at most "
+                 "every * h / 2 deep."},
+                {"range", Kind::real, "a", "Pairs whose membranes come closer than this are measured and written to contacts.csv.",
+                 Value{1.0}, positive(), {}, std::nullopt, false, "", ""},
+                {"on_overlap", Kind::choice, "", "What a membrane overlap (a point of one capsule inside another) does: stop the run (a numerical error) or log a warning.",
+                 Value{std::string("stop")}, {}, {"stop", "warn"}, std::nullopt, false, "", ""},
+                {"min_gap_warning", Kind::real_or_auto, "a",
+                 "Log a warning when a pair's gap falls below this; \"auto\": the smallest grid spacing; 0: never.",
+                 Value{std::string("auto")}, non_negative(), {}, std::nullopt, false, "",
+                 "Below about one grid spacing the flow between the membranes is not resolved (docs/pairs.md)."}}});
+
   const Condition is_ellipsoid{"shape", "ellipsoid"};
   const Condition is_skalak{"law", "skalak"};
   const Condition is_shell{"law", "shell"};

@@ -1,0 +1,170 @@
+#include "capsflow/sim/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace capsflow::sim {
+
+namespace {
+
+// Per-axis distance of p to the box [lo, hi] (0 inside), squared and summed.
+double box_distance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  double s = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double e = std::max({lo[d] - p[d], 0.0, p[d] - hi[d]});
+    s += e * e;
+  }
+  return s;
+}
+
+}  // namespace
+
+void SurfaceSamples::assign(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets) {
+  const std::size_t n_points = jets.size();
+  x.resize(n_points);
+  n.resize(n_points);
+  lo = hi = n_points ? jets[0].x : Vec3{};
+  double area = 0;
+  for (std::size_t p = 0; p < n_points; ++p) {
+    const Vec3 m = cross(jets[p].a1, jets[p].a2);  // outward (subdivision/surface_geometry.hpp)
+    const double J = norm(m);
+    x[p] = jets[p].x;
+    n[p] = m / J;
+    area += stencils.weight(static_cast<int>(p)) * J;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], x[p][d]);
+      hi[d] = std::max(hi[d], x[p][d]);
+    }
+  }
+  // Bins of about two sample spacings: a query usually ends after the first ring.
+  const double spacing = std::sqrt(area / std::max<std::size_t>(n_points, 1));
+  bin = std::max(2.0 * spacing, 1e-12);
+  std::size_t total = 1;
+  for (int d = 0; d < 3; ++d) {
+    nb[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) / bin)) + (hi[d] > lo[d] ? 0 : 1));
+    total *= static_cast<std::size_t>(nb[d]);
+  }
+  // Counting sort of the samples by bin.
+  bin_start.assign(total + 1, 0);
+  bin_points.resize(n_points);
+  const auto bin_of = [&](const Vec3& p) {
+    int k[3];
+    for (int d = 0; d < 3; ++d) k[d] = std::clamp(static_cast<int>((p[d] - lo[d]) / bin), 0, nb[d] - 1);
+    return (static_cast<std::size_t>(k[0]) * nb[1] + k[1]) * nb[2] + k[2];
+  };
+  for (const auto& p : x) ++bin_start[bin_of(p) + 1];
+  for (std::size_t b = 0; b < total; ++b) bin_start[b + 1] += bin_start[b];
+  std::vector<int>& fill = scratch_;
+  fill.assign(bin_start.begin(), bin_start.end() - 1);
+  for (std::size_t p = 0; p < n_points; ++p) bin_points[fill[bin_of(x[p])]++] = static_cast<int>(p);
+}
+
+int SurfaceSamples::nearest(const Vec3& p, double reach, double& dist2) const {
+  dist2 = reach * reach;
+  int best = -1;
+  if (x.empty() || box_distance2(p, lo, hi) > dist2) return -1;
+  int k[3];
+  for (int d = 0; d < 3; ++d) k[d] = static_cast<int>(std::floor((p[d] - lo[d]) / bin));
+  const auto visit = [&](int ix, int iy, int iz) {
+    const std::size_t b = (static_cast<std::size_t>(ix) * nb[1] + iy) * nb[2] + iz;
+    for (int e = bin_start[b]; e < bin_start[b + 1]; ++e) {
+      const int q = bin_points[e];
+      const Vec3 r = p - x[q];
+      const double d2 = dot(r, r);
+      if (d2 < dist2 || (d2 == dist2 && best >= 0 && q < best)) {  // ties: lowest index, for determinism
+        dist2 = d2;
+        best = q;
+      }
+    }
+  };
+  const int r_max = static_cast<int>(std::ceil(reach / bin)) + 1;
+  for (int r = 0; r <= r_max; ++r) {
+    // Chebyshev ring r around k: bins with max(|i - k|) = r, clipped to the grid.
+    const int x0 = std::max(0, k[0] - r), x1 = std::min(nb[0] - 1, k[0] + r);
+    const int y0 = std::max(0, k[1] - r), y1 = std::min(nb[1] - 1, k[1] + r);
+    for (int ix = x0; ix <= x1; ++ix)
+      for (int iy = y0; iy <= y1; ++iy) {
+        if (std::abs(ix - k[0]) == r || std::abs(iy - k[1]) == r) {
+          for (int iz = std::max(0, k[2] - r); iz <= std::min(nb[2] - 1, k[2] + r); ++iz) visit(ix, iy, iz);
+        } else {
+          if (k[2] - r >= 0 && k[2] - r < nb[2]) visit(ix, iy, k[2] - r);
+          if (r > 0 && k[2] + r >= 0 && k[2] + r < nb[2]) visit(ix, iy, k[2] + r);
+        }
+      }
+    // Every bin not yet visited is at least r bins away along some axis.
+    const double reached = r * bin;
+    if (best >= 0 && dist2 <= reached * reached) break;
+  }
+  return best;
+}
+
+double box_distance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b, const Vec3& shift) {
+  double s = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double e = std::max({lo_b[d] + shift[d] - hi_a[d], 0.0, lo_a[d] - hi_b[d] - shift[d]});
+    s += e * e;
+  }
+  return std::sqrt(s);
+}
+
+bool pair_gap(const SurfaceSamples& a, const SurfaceSamples& b, const Vec3& shift, double range, double& gap,
+              Vec3& where) {
+  bool found = false;
+  gap = range;
+  const double range2 = range * range;
+  // Samples of `from` (displaced by `offset`) against the surface `to`.
+  const auto sweep = [&](const SurfaceSamples& from, const Vec3& offset, const SurfaceSamples& to) {
+    for (std::size_t i = 0; i < from.x.size(); ++i) {
+      const Vec3 p = from.x[i] + offset;
+      if (box_distance2(p, to.lo, to.hi) > range2) continue;
+      double d2 = 0;
+      const int q = to.nearest(p, range, d2);
+      if (q < 0) continue;
+      const double d = dot(p - to.x[q], to.n[q]);  // signed distance to q's tangent plane
+      if (d < gap) {
+        gap = d;
+        where = from.x[i];
+        found = true;
+      }
+    }
+  };
+  sweep(a, -1.0 * shift, b);  // a in b's frame
+  sweep(b, shift, a);         // the image of b in a's frame
+  return found;
+}
+
+const std::vector<ContactPair>& ContactFinder::measure(const std::vector<Capsule>& capsules) {
+  const std::size_t n = capsules.size();
+  samples_.resize(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    capsules[c].stencils->evaluate(capsules[c].x, jets_);
+    samples_[c].assign(*capsules[c].stencils, jets_);
+  }
+  pairs_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const SurfaceSamples &A = samples_[i], &B = samples_[j];
+      // The nearest image of b's box centre, then its neighbours (positions are not wrapped).
+      const Vec3 d = 0.5 * (B.lo + B.hi) - 0.5 * (A.lo + A.hi);
+      const double kx0 = -std::round(d.x / Lx_), kz0 = -std::round(d.z / Lz_);
+      ContactPair best{static_cast<int>(i), static_cast<int>(j), range_, {}, {}};
+      bool found = false;
+      for (int kx = -1; kx <= 1; ++kx)
+        for (int kz = -1; kz <= 1; ++kz) {
+          const Vec3 shift{(kx0 + kx) * Lx_, 0.0, (kz0 + kz) * Lz_};
+          if (box_distance(A.lo, A.hi, B.lo, B.hi, shift) >= range_) continue;
+          double gap = 0;
+          Vec3 where;
+          if (pair_gap(A, B, shift, range_, gap, where) && gap < best.gap) {
+            best.gap = gap;
+            best.where = where;
+            best.shift = shift;
+            found = true;
+          }
+        }
+      if (found) pairs_.push_back(best);
+    }
+  return pairs_;
+}
+
+}  // namespace capsflow::sim

@@ -1,0 +1,82 @@
+// Contact checks in a run (apps/capsflow/contact_output.hpp, called from the
+// time loop). Catches: an overlap that does not stop the run (or stops it
+// without naming the capsules and the time), on_overlap = "warn" that still
+// stops it or logs nothing, contacts.csv missing or without the pair's rows,
+// and contacts.csv written for single-capsule runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "capsflow/core/error.hpp"
+#include "commands.hpp"
+
+using namespace capsflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+app::RunOptions overlapping(const std::string& name, std::vector<std::string> extra) {
+  app::RunOptions o;
+  o.out = fs::temp_directory_path() / name;
+  o.force = true;
+  o.threads = 1;
+  // Two spheres 1.8 a apart: interpenetrating by 0.2 a from the start.
+  o.overrides = {"domain.size=[8.0, 6.0, 6.0]", "grid.cells=[16, 12, 12]", "time.t_end=0.2", "output.every=2",
+                 "output.membranes_every=0", "capsule[0].level=2", "capsule[0].center=[-0.9, 0.0, 0.0]",
+                 "capsule[1].level=2", "capsule[1].center=[0.9, 0.0, 0.0]"};
+  o.overrides.insert(o.overrides.end(), extra.begin(), extra.end());
+  return o;
+}
+
+}  // namespace
+
+TEST(ContactOutput, OverlapStopsTheRunNamingCapsulesAndTime) {
+  const auto o = overlapping("capsflow_contact_stop", {});
+  try {
+    app::run_case(o);
+    FAIL() << "the overlap did not stop the run";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("capsules 0 and 1 overlap"), std::string::npos) << m;
+    EXPECT_NE(m.find("step 0 (t = 0)"), std::string::npos) << m;
+  }
+  const std::string csv = read(*o.out / "contacts.csv");
+  EXPECT_EQ(csv.rfind("t,capsule_a,capsule_b,gap\n0,0,1,-", 0), 0u) << csv;
+  EXPECT_NE(read(*o.out / "summary.json").find("\"failed\""), std::string::npos);
+}
+
+TEST(ContactOutput, WarnOnlyLogsAndWritesRows) {
+  const auto o = overlapping("capsflow_contact_warn", {"contact.on_overlap=warn", "contact.every=1"});
+  EXPECT_EQ(app::run_case(o), 0);
+  const std::string log = read(*o.out / "log.txt");
+  EXPECT_NE(log.find("warning: membranes of capsules 0 and 1 overlap"), std::string::npos) << log;
+  // Logged once per episode, not at every check.
+  EXPECT_EQ(log.find("overlap at step", log.find("overlap at step") + 1), std::string::npos) << log;
+  std::istringstream csv(read(*o.out / "contacts.csv"));
+  std::string line;
+  int rows = 0;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_GE(rows, 2);  // output steps 0, 2, ... each with the pair
+  EXPECT_NE(read(*o.out / "summary.json").find("\"pair\""), std::string::npos);
+}
+
+TEST(ContactOutput, NoContactsFileForOneCapsule) {
+  app::RunOptions o;
+  o.out = fs::temp_directory_path() / "capsflow_contact_single";
+  o.force = true;
+  o.threads = 1;
+  o.overrides = {"domain.size=[6.0, 6.0, 6.0]", "grid.cells=[12, 12, 12]", "time.t_end=0.05", "capsule[0].level=2",
+                 "output.membranes_every=0"};
+  EXPECT_EQ(app::run_case(o), 0);
+  EXPECT_FALSE(fs::exists(*o.out / "contacts.csv"));
+}
