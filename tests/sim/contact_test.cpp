@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -154,5 +155,29 @@ TEST(Contact, NearestSampleMatchesBruteForce) {
       }
     }
     ASSERT_EQ(q, brute) << "point " << k;
+  }
+}
+
+TEST(Contact, PeriodicLatticeOfSeventyFiveCapsules) {
+  // 5 x 3 x 5 spheres (80 elements, to keep the set-up short) 2.4 a apart in a 12 x (walls) x 12 box, periodic in x and z:
+  // every capsule has its lattice neighbours 0.4 a away (through the boundary too), the diagonal
+  // ones 1.39 a (beyond range = 1). Expected pairs: 75 along x, 75 along z, 50 along y.
+  // Catches missed or doubled images in a crowd, and is the suspension-sized cost check
+  // (the time of one measurement is printed, not asserted).
+  std::vector<sim::Capsule> caps;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 5; ++k) caps.push_back(sphere_at({-4.8 + 2.4 * i, -2.4 + 2.4 * j, -4.8 + 2.4 * k}, 1));
+  sim::ContactFinder finder(12.0, 12.0, 1.0);
+  const auto start = std::chrono::steady_clock::now();
+  const auto& pairs = finder.measure(caps);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::printf("75 capsules, 80 elements each: %zu pairs in %.1f ms\n", pairs.size(), ms);
+  EXPECT_EQ(pairs.size(), 200u);
+  const auto [r_lo, r_hi] = limit_radius(caps[0], {-4.8, -2.4, -4.8});
+  const double rho2 = std::pow(covering_radius(1), 2);
+  for (const auto& p : pairs) {
+    EXPECT_GT(p.gap, 2.4 - 2 * r_hi - 0.5 * rho2) << p.a << "-" << p.b;
+    EXPECT_LT(p.gap, 2.4 - 2 * r_lo + rho2) << p.a << "-" << p.b;
   }
 }
