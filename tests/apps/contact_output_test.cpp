@@ -5,6 +5,7 @@
 // and contacts.csv written for single-capsule runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -79,4 +80,28 @@ TEST(ContactOutput, NoContactsFileForOneCapsule) {
                  "output.membranes_every=0"};
   EXPECT_EQ(app::run_case(o), 0);
   EXPECT_FALSE(fs::exists(*o.out / "contacts.csv"));
+}
+
+TEST(ContactOutput, ResumedRunContinuesContactsCsvBitForBit) {
+  // Two spheres 2.3 a apart (gap ~0.3 a, within range): a run to t = 0.1 resumed to 0.2 must
+  // leave the same contacts.csv as a run straight to 0.2 (rows after the checkpoint redone once).
+  const std::vector<std::string> base{"domain.size=[8.0, 6.0, 6.0]", "grid.cells=[16, 12, 12]", "output.every=2",
+                                      "output.membranes_every=0", "capsule[0].level=2", "capsule[0].center=[-1.15, 0.3, 0.0]",
+                                      "capsule[1].level=2", "capsule[1].center=[1.15, -0.3, 0.0]", "time.dt=0.0125"};
+  app::RunOptions whole, part;
+  whole.out = fs::temp_directory_path() / "capsflow_contact_whole";
+  part.out = fs::temp_directory_path() / "capsflow_contact_part";
+  for (auto* o : {&whole, &part}) {
+    o->force = true;
+    o->threads = 1;
+    o->overrides = base;
+  }
+  whole.overrides.push_back("time.t_end=0.2");
+  part.overrides.push_back("time.t_end=0.1");
+  ASSERT_EQ(app::run_case(whole), 0);
+  ASSERT_EQ(app::run_case(part), 0);
+  ASSERT_EQ(app::resume_run(*part.out, {"time.t_end=0.2"}, 1), 0);
+  const std::string a = read(*whole.out / "contacts.csv"), b = read(*part.out / "contacts.csv");
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 5);
+  EXPECT_EQ(a, b);
 }

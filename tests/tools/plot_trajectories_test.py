@@ -29,14 +29,12 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(run, "summary.json"), "w") as f:
             json.dump({"pair": {"outcome": "crossing"}}, f)
         runs.append(run)
-    for extra in ([], ["--relative"]):
-        out = os.path.join(tmp, "t.png")
-        subprocess.run(["/usr/bin/python3", tool, "-o", out, *extra, *runs], check=True)
-        with open(out, "rb") as f:
-            head = f.read(8)
-        assert head == b"\x89PNG\r\n\x1a\n", "not a PNG"
-        assert os.path.getsize(out) > 1000, "PNG too small"
-        os.remove(out)
-    subprocess.run(["/usr/bin/python3", tool, runs[0]], check=True)
-    assert os.path.getsize(os.path.join(runs[0], "plots", "trajectories.png")) > 1000
+    # --relative to a named file; the default mode into the first run's plots/.
+    out = os.path.join(tmp, "t.png")
+    subprocess.run(["/usr/bin/python3", tool, "-o", out, "--relative", *runs], check=True)
+    subprocess.run(["/usr/bin/python3", tool, *runs], check=True)
+    for png in (out, os.path.join(runs[0], "plots", "trajectories.png")):
+        with open(png, "rb") as f:
+            assert f.read(8) == b"\x89PNG\r\n\x1a\n", png + " is not a PNG"
+        assert os.path.getsize(png) > 1000, png + " is too small"
 print("ok")
