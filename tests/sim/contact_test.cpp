@@ -68,7 +68,10 @@ TEST(Contact, GapBetweenTwoSpheresAtAKnownDistance) {
     const auto caps = two(-0.5 * d, 0.5 * d, level);
     const auto [r_lo, r_hi] = limit_radius(caps[0], -0.5 * d);
     sim::ContactFinder finder(20.0, 20.0, 1.0);
+    const auto start = std::chrono::steady_clock::now();
     const auto& pairs = finder.measure(caps);
+    std::printf("level %d: one measurement %.1f ms (printed, not asserted)\n", level,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     ASSERT_EQ(pairs.size(), 1u);
     const double rho2 = std::pow(covering_radius(level), 2);
     std::printf("level %d: gap %.6f, 2.5 - 2R in [%.6f, %.6f], rho^2 = %.2e\n", level, pairs[0].gap, 2.5 - 2 * r_hi,
