@@ -23,6 +23,7 @@
 #include "capsflow/io/run_log.hpp"
 #include "case_plan.hpp"
 #include "plots.hpp"
+#include "contact_output.hpp"
 #include "post_analysis.hpp"
 #include "signals.hpp"
 #include "commands.hpp"
@@ -180,6 +181,7 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
     const bool on_schedule = s.steps() % cfg.output.every == 0;
     truncate_series(dir.file("capsules.csv"), s.time(), on_schedule);
     truncate_series(dir.file("fluid.csv"), s.time(), on_schedule);
+    if (fs::exists(dir.file("contacts.csv"))) truncate_series(dir.file("contacts.csv"), s.time(), on_schedule);
   }
   const auto mode = resumed ? std::ios::app : std::ios::trunc;
   std::ofstream caps(dir.file("capsules.csv"), std::ios::out | mode), fl(dir.file("fluid.csv"), std::ios::out | mode);
@@ -196,6 +198,7 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   if (cfg.output.fields_every > 0)
     fields.emplace(dir.path(), s.grid(), cfg.output.fields, resumed ? kept_snapshots(s, cfg.output.fields_every) : -1);
   const auto write_fields = [&] { fields->write(s.steps(), s.time(), s.flow(), s.viscosity().centre); };
+  ContactOutput contacts(cfg, dir.path(), log, resumed);  // contacts.csv, overlap checks (two or more capsules)
   const std::string fingerprint = cfg.resolved.continuation_fingerprint();
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
@@ -216,6 +219,7 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   };
   if (!resumed) {
     output();
+    contacts.after_step(s, true);
     if (cfg.output.membranes_every > 0) membranes.write(s.steps(), s.time(), s.capsules());
     if (fields) write_fields();
   }
@@ -224,6 +228,7 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
     s.step();
     const bool last = s.steps() == s.total_steps();
     if (s.steps() % cfg.output.every == 0 || last) output();
+    contacts.after_step(s, s.steps() % cfg.output.every == 0 || last);
     if (cfg.output.membranes_every > 0 && (s.steps() % cfg.output.membranes_every == 0 || last))
       membranes.write(s.steps(), s.time(), s.capsules());
     if (fields && (s.steps() % cfg.output.fields_every == 0 || last)) write_fields();
