@@ -46,3 +46,13 @@ capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
 capsflow_test(test_checkpoint LABEL unit SOURCES io/checkpoint_test.cpp LIBS capsflow_io)
 capsflow_test(test_indicator LABEL unit SOURCES sim/indicator_test.cpp LIBS capsflow_sim)
+capsflow_test(test_contact LABEL unit SOURCES packing/contact_test.cpp LIBS capsflow_packing)
+capsflow_test(test_bodies LABEL unit SOURCES packing/bodies_test.cpp LIBS capsflow_packing)
+capsflow_test(test_packer LABEL unit SOURCES packing/packer_test.cpp LIBS capsflow_packing)
+capsflow_test(test_diffusion LABEL unit SOURCES analysis/diffusion_test.cpp LIBS capsflow_analysis)
+capsflow_test(test_suspension_config LABEL unit SOURCES config/suspension_test.cpp LIBS capsflow_config)
+capsflow_test(test_suspension_run LABEL integration SOURCES apps/suspension_run_test.cpp LIBS capsflow_core)
+add_dependencies(test_suspension_run capsflow)
+add_test(NAME plot_diffusion COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_diffusion_test.py
+         $<TARGET_FILE:capsflow> ${PROJECT_SOURCE_DIR}/tools/plot_diffusion.py)
+set_tests_properties(plot_diffusion PROPERTIES LABELS integration)

@@ -1,4 +1,5 @@
-add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp info.cpp surface_command.cpp material_command.cpp cli.cpp)
+add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp info.cpp surface_command.cpp material_command.cpp cli.cpp
+  analyze_command.cpp)
 target_include_directories(capsflow_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(capsflow_app
   PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_fluid capsflow_sim

@@ -6,6 +6,7 @@
 #include "capsflow/config/explain.hpp"
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
+#include "analyze_command.hpp"
 #include "commands.hpp"
 #include "material_command.hpp"
 #include "surface_command.hpp"
@@ -30,6 +31,29 @@ CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& target) {
       ->type_name("KEY=VALUE")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+// `capsflow analyze RUN_DIR`: the diffusion of a suspension (analyze_command.hpp).
+CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& opt, std::vector<double>& window) {
+  auto* cmd = app.add_subcommand("analyze", "Hydrodynamic diffusion of a suspension run: sigma^2(t), alpha, D (docs/suspension.md)");
+  cmd->add_option("RUN_DIR", opt.run_dir, "Run directory (reads capsules.csv and config.toml)")->required();
+  cmd->add_option("--reference-time", opt.reference_time, "Reference time t_ref of the displacements [1/shear rate]")
+      ->capture_default_str();
+  cmd->add_option("--window", window, "Lag window of the fits, two numbers A B with 0 <= A < B (default: 100 1000)")
+      ->expected(2);
+  cmd->add_option("--bootstrap", opt.bootstrap, "Bootstrap resamples for the 95 % intervals")
+      ->check(CLI::Range(10, 100000))->capture_default_str();
+  return cmd;
+}
+
+int run_analyze(AnalyzeOptions opt, const std::vector<double>& window) {
+  if (!window.empty()) {
+    if (!(window[0] >= 0 && window[1] > window[0]))
+      throw ConfigError(fmt::format("--window {} {}: needs 0 <= A < B", window[0], window[1]));
+    opt.window = std::make_pair(window[0], window[1]);
+  }
+  std::cout << analyze_run(opt);
+  return 0;
 }
 
 int dispatch(int argc, const char* const* argv) {
@@ -104,6 +128,10 @@ int dispatch(int argc, const char* const* argv) {
   show->add_option("CONFIG", show_file, "Configuration file (default: the built-in default case)");
   add_set_option(show, show_sets);
 
+  AnalyzeOptions analyze_opt;
+  std::vector<double> analyze_window;
+  auto* analyze = add_analyze_command(app, analyze_opt, analyze_window);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -117,6 +145,7 @@ int dispatch(int argc, const char* const* argv) {
     return run_case(run_opt);
   }
   if (resume->parsed()) return resume_run(resume_dir, resume_sets, resume_threads);
+  if (analyze->parsed()) return run_analyze(analyze_opt, analyze_window);
   if (material->parsed()) {
     std::cout << format_material(mat, material_test(mat), mat_json);
     return 0;

@@ -5,9 +5,6 @@ add_dependencies(capsflow_core capsflow_build_info)
 target_include_directories(capsflow_core PUBLIC ${PROJECT_SOURCE_DIR}/src PRIVATE ${CAPSFLOW_GENERATED_DIR})
 target_link_libraries(capsflow_core PRIVATE capsflow_options)
 
-add_library(capsflow_config STATIC
-  config/value.cpp config/schema.cpp config/resolved.cpp config/loader.cpp config/config.cpp config/explain.cpp)
-target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
 add_library(capsflow_io STATIC io/json_writer.cpp io/run_log.cpp io/run_directory.cpp io/progress.cpp
   io/hdf5_file.cpp io/membrane_series.cpp io/checkpoint.cpp)
@@ -15,6 +12,16 @@ target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options 
 
 add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp)
 target_link_libraries(capsflow_mesh PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
+
+# Random packing of capsules (the [suspension] section); below config, which
+# expands [suspension] into [[capsule]] tables when it builds a configuration.
+add_library(capsflow_packing STATIC packing/bodies.cpp packing/contact.cpp packing/packer.cpp)
+target_link_libraries(capsflow_packing PUBLIC capsflow_mesh PRIVATE capsflow_options fmt::fmt)
+
+add_library(capsflow_config STATIC
+  config/value.cpp config/schema.cpp config/resolved.cpp config/loader.cpp config/config.cpp config/explain.cpp
+  config/suspension.cpp)
+target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_packing capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
 add_library(capsflow_subdivision STATIC
   subdivision/loop_rules.cpp subdivision/box_spline.cpp subdivision/patch.cpp subdivision/limit_evaluation.cpp
@@ -29,7 +36,7 @@ add_library(capsflow_ib STATIC ib/transfer.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 
-add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp)
+add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp analysis/diffusion.cpp)
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options)
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp)

@@ -6,7 +6,11 @@
 #include <cmath>
 #include <set>
 
+#include "capsflow/config/suspension.hpp"
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/rotation.hpp"
+#include "capsflow/mesh/shapes.hpp"
+#include "capsflow/packing/bodies.hpp"
 
 namespace capsflow::config {
 
@@ -80,6 +84,7 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.bending = rd.get<double>("capsule", "bending", i);
   c.viscosity_ratio = rd.get<double>("capsule", "viscosity_ratio", i);
   c.center = rd.get<Real3>("capsule", "center", i);
+  c.orientation = rd.get<Real4>("capsule", "orientation", i);
   return c;
 }
 
@@ -101,6 +106,12 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.output.membranes_every = rd.get<std::int64_t>("output", "membranes_every");
   cfg.checkpoint.every = rd.get<std::int64_t>("checkpoint", "every");
   cfg.checkpoint.minutes = rd.get<double>("checkpoint", "minutes");
+  cfg.suspension.count = rd.get<std::int64_t>("suspension", "count");
+  (void)rd.optional<double>("suspension", "volume_fraction");  // used by expand_suspension only
+  cfg.suspension.seed = rd.get<std::int64_t>("suspension", "seed");
+  cfg.suspension.min_gap = rd.get<double>("suspension", "min_gap");
+  cfg.suspension.wall_gap = rd.get<double>("suspension", "wall_gap");
+  cfg.suspension.max_sweeps = rd.get<std::int64_t>("suspension", "max_sweeps");
   auto it = r.arrays.find("capsule");
   const int n = it == r.arrays.end() ? 0 : static_cast<int>(it->second.size());
   for (int i = 0; i < n; ++i) cfg.capsules.push_back(read_capsule(rd, i));
@@ -108,16 +119,22 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   return cfg;
 }
 
-// The smallest distance from the centroid to the membrane, for the wall check
-// (exact for sphere and axis-aligned ellipsoid; the biconcave disc is thinnest
-// at its centre but may be tilted, so only the centroid itself is checked).
-std::optional<double> half_thickness_along_y(const CapsuleConfig& c) {
+// Half-extent of the membrane along y about its centroid: the support
+// function of the exact shape in the direction of y in the body frame
+// (packing/bodies.hpp), for the rotated shape too.
+double half_height(const CapsuleConfig& c) {
+  const Vec3 axis{c.orientation[0], c.orientation[1], c.orientation[2]};
+  if (norm(axis) == 0) return 0;  // reported by check_cross_keys
+  const Mat3 R = rotation_from_axis_angle(axis, c.orientation[3]);
+  const Vec3 y_in_body{R.m[1][0], R.m[1][1], R.m[1][2]};
   switch (c.shape) {
     case Shape::sphere: return 1.0;
-    case Shape::ellipsoid: return c.axes ? std::optional<double>((*c.axes)[1]) : std::nullopt;
-    case Shape::biconcave: return 0.0;
+    case Shape::ellipsoid:
+      return c.axes ? packing::ellipsoid_shape({(*c.axes)[0], (*c.axes)[1], (*c.axes)[2]}).support(y_in_body) : 0.0;
+    case Shape::biconcave:
+      return packing::evans_fung_shape(mesh::evans_fung_unit_volume_rim_radius).support(y_in_body);
   }
-  return std::nullopt;
+  return 0;
 }
 
 void check_cross_keys(const Config& cfg) {
@@ -132,8 +149,11 @@ void check_cross_keys(const Config& cfg) {
   const double half_ly = 0.5 * cfg.domain.size[1];
   for (std::size_t i = 0; i < cfg.capsules.size(); ++i) {
     const auto& c = cfg.capsules[i];
+    if (c.orientation[0] == 0 && c.orientation[1] == 0 && c.orientation[2] == 0)
+      problems.push_back(fmt::format("{}: capsule[{}].orientation: the rotation axis (its first three numbers) must not be zero",
+                                     origin("capsule", "orientation", static_cast<int>(i)), i));
     const double y = c.center[1];
-    const double r = half_thickness_along_y(c).value_or(0.0);
+    const double r = half_height(c);
     if (std::abs(y) + r >= half_ly)
       problems.push_back(fmt::format(
           "{}: capsule[{}].center y = {} puts the capsule (half-height {} along y) through a wall; "
@@ -150,7 +170,7 @@ void check_cross_keys(const Config& cfg) {
 }  // namespace
 
 Config build(const ResolvedConfig& resolved) {
-  Config cfg = read_all(resolved, nullptr);
+  Config cfg = read_all(expand_suspension(resolved), nullptr);
   check_cross_keys(cfg);
   return cfg;
 }

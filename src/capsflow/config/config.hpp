@@ -96,12 +96,23 @@ struct CapsuleConfig {
   double bending;          // the paper's kappa_B / (a^2 E h)
   double viscosity_ratio;  // lambda = mu_in / mu_out
   Real3 center;            // initial centroid [a]
+  Real4 orientation{0, 0, 1, 0};  // initial rotation: axis x, y, z (non-zero), angle [rad]
 
   // Ca = mu * shear rate * a / G_s = 3 G, because E h = 3 G_s for the
   // paper's thin neo-Hookean shell (method notes 7.2, 7.5).
   double Ca() const { return 3.0 * G; }
   // Bending modulus in units of G_s a^2: kappa_B / (a^2 G_s) = 3 kappa_hat.
   double bending_over_Gs() const { return 3.0 * bending; }
+};
+
+// What [suspension] asked for; after build() the capsules it generated are in
+// Config::capsules and `count` is 0 (config.toml must not pack again).
+struct SuspensionConfig {
+  std::int64_t count = 0;       // capsules to generate; 0 = none
+  std::int64_t seed = 1;
+  double min_gap = 0.1;         // [a] between capsules
+  double wall_gap = 0.3;        // [a] from a membrane to a wall
+  std::int64_t max_sweeps = 20000;
 };
 
 struct Config {
@@ -112,11 +123,14 @@ struct Config {
   TimeConfig time;
   OutputConfig output;
   CheckpointConfig checkpoint;
+  SuspensionConfig suspension;
   std::vector<CapsuleConfig> capsules;
   ResolvedConfig resolved;  // what the typed values came from, with origins
 };
 
 // Builds the typed config; throws ConfigError listing every cross-key problem.
+// A [suspension] with count > 0 (or a volume_fraction) is expanded first
+// (config/suspension.hpp): `resolved` of the result lists the generated capsules.
 Config build(const ResolvedConfig& resolved);
 
 // Keys read while building (section.key), to prove the builder covers the schema.

@@ -115,6 +115,17 @@ std::optional<Value> convert(const toml::node& node, Kind kind) {
       }
       return Value{v};
     }
+    case Kind::real4: {
+      const auto* a = node.as_array();
+      if (!a || a->size() != 4) return std::nullopt;
+      Real4 v{};
+      for (std::size_t i = 0; i < 4; ++i) {
+        auto x = as_real(*a->get(i));
+        if (!x) return std::nullopt;
+        v[i] = *x;
+      }
+      return Value{v};
+    }
     case Kind::integer3: {
       const auto* a = node.as_array();
       if (!a || a->size() != 3) return std::nullopt;

@@ -42,6 +42,7 @@ std::string ResolvedConfig::to_toml() const {
       "# capsflow configuration, schema version {}, resolved from {}\n"
       "# Every key that applies is listed; \"(default)\" marks values not given.\n",
       schema_version, source);
+  for (const auto& note : notes) out += "# " + note + "\n";
   for (const auto& spec : schema()) {
     if (spec.is_array) {
       auto it = arrays.find(spec.name);

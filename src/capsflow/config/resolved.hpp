@@ -23,6 +23,7 @@ struct ResolvedConfig {
   std::string source;                                  // file name, or a description of the built-in case
   std::map<std::string, Table> sections;               // [name]
   std::map<std::string, std::vector<Table>> arrays;    // [[name]]
+  std::vector<std::string> notes;                      // comment lines for to_toml (not values)
 
   // The entry of `key` in section `section` (item `index` of an array section),
   // or nullptr when absent.

@@ -99,6 +99,28 @@ std::vector<SectionSpec> make_schema() {
                 {"minutes", Kind::real, "min", "Wall-clock minutes between two checkpoints; 0: only by steps and at the end.",
                  Value{30.0}, non_negative(), {}, std::nullopt, false, "", ""}}});
 
+  s.push_back(
+      {"suspension", false,
+       "A random suspension: count (or volume_fraction) capsules like the single [[capsule]] table (the template), at "
+       "random non-overlapping positions and orientations (docs/suspension.md). Generated when the configuration is "
+       "built: `capsflow config show` and the run's config.toml list every capsule with its center and orientation, "
+       "and count is written as 0 there so that a resumed run does not pack again.",
+       {{"count", Kind::integer, "", "Capsules to generate; 0: none (the [[capsule]] tables are used as given).",
+         Value{std::int64_t{0}}, closed(0, 100000), {}, std::nullopt, false, "volume_fraction", ""},
+        {"volume_fraction", Kind::real, "1",
+         "Target volume fraction N V_capsule / (Lx Ly Lz) instead of count (N is rounded to the nearest integer).",
+         std::nullopt, Range{0.0, 0.74, true, false}, {}, std::nullopt, false, "count",
+         "The paper's 74 cells in 16 x 4 x 16 are 30.3 %."},
+        {"seed", Kind::integer, "", "Seed of the random packing (the same seed gives the same packing).",
+         Value{std::int64_t{1}}, closed(0, 9.0e15), {}, std::nullopt, false, "", ""},
+        {"min_gap", Kind::real, "a", "Least distance between two capsules (between their bounding bodies).",
+         Value{0.1}, non_negative(), {}, std::nullopt, false, "", ""},
+        {"wall_gap", Kind::real, "a", "Least distance from a membrane to a wall.", Value{0.3}, positive(), {},
+         std::nullopt, false, "",
+         "Must exceed the immersed-boundary kernel half-width, 2 grid spacings in y (domain.size[1] / grid.cells[1])."},
+        {"max_sweeps", Kind::integer, "", "Most Monte Carlo sweeps of the packing before it gives up.",
+         Value{std::int64_t{20000}}, closed(1, 1e9), {}, std::nullopt, false, "", ""}}});
+
   const Condition is_ellipsoid{"shape", "ellipsoid"};
   const Condition is_skalak{"law", "skalak"};
   const Condition is_shell{"law", "shell"};
@@ -141,7 +163,13 @@ std::vector<SectionSpec> make_schema() {
         {"viscosity_ratio", Kind::real, "1", "Inner over outer viscosity, lambda.", Value{1.0}, positive(), {},
          std::nullopt, false, "", ""},
         {"center", Kind::real3, "a", "Initial centroid.", Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt,
-         false, "", "x and z are periodic; y must keep the capsule inside the walls."}}});
+         false, "", "x and z are periodic; y must keep the capsule inside the walls."},
+        {"orientation", Kind::real4, "rad",
+         "Initial orientation [axis_x, axis_y, axis_z, angle]: the shape is rotated by angle (rad, counter-clockwise "
+         "looking down the axis) about the axis through its centre before it is moved to center.",
+         Value{Real4{0.0, 0.0, 1.0, 0.0}}, {}, {}, std::nullopt, false, "",
+         "The axis need not be of unit length but must not be zero. The biconcave cell's symmetry axis is z before "
+         "the rotation. [suspension] writes one per generated capsule."}}});
   return s;
 }
 
@@ -184,6 +212,10 @@ std::string check_allowed(const KeySpec& key, const Value& value) {
       return key.range.contains(std::get<double>(value)) ? "" : range_msg() + " or \"auto\"";
     case Kind::real3:
       for (double x : std::get<Real3>(value))
+        if (!key.range.contains(x)) return "every component " + range_msg();
+      return "";
+    case Kind::real4:
+      for (double x : std::get<Real4>(value))
         if (!key.range.contains(x)) return "every component " + range_msg();
       return "";
     case Kind::integer3:

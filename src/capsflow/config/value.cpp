@@ -13,6 +13,7 @@ const char* kind_description(Kind kind) {
     case Kind::real3: return "an array of 3 numbers";
     case Kind::integer3: return "an array of 3 integers";
     case Kind::real_or_auto: return "a number or \"auto\"";
+    case Kind::real4: return "an array of 4 numbers";
   }
   return "?";
 }
@@ -26,6 +27,7 @@ const char* kind_short_name(Kind kind) {
     case Kind::real3: return "real[3]";
     case Kind::integer3: return "integer[3]";
     case Kind::real_or_auto: return "real or \"auto\"";
+    case Kind::real4: return "real[4]";
   }
   return "?";
 }
@@ -59,6 +61,9 @@ std::string toml_literal(const Value& value) {
       return fmt::format("[{}, {}, {}]", format_real(v[0]), format_real(v[1]), format_real(v[2]));
     }
     std::string operator()(const Int3& v) const { return fmt::format("[{}, {}, {}]", v[0], v[1], v[2]); }
+    std::string operator()(const Real4& v) const {
+      return fmt::format("[{}, {}, {}, {}]", format_real(v[0]), format_real(v[1]), format_real(v[2]), format_real(v[3]));
+    }
   };
   return std::visit(Visitor{}, value);
 }

@@ -1,5 +1,6 @@
 #include "capsflow/sim/capsule.hpp"
 
+#include "capsflow/core/rotation.hpp"
 #include "capsflow/mesh/geodesic.hpp"
 #include "capsflow/mesh/shapes.hpp"
 #include "capsflow/subdivision/refine.hpp"
@@ -24,6 +25,12 @@ membrane::MembraneModel membrane_model(const config::CapsuleConfig& c) {
   return m;
 }
 
+void rotate_about_origin(mesh::TriMesh& m, const config::Real4& orientation) {
+  if (orientation[3] == 0) return;  // the identity, bit for bit
+  const Mat3 R = rotation_from_axis_angle({orientation[0], orientation[1], orientation[2]}, orientation[3]);
+  for (auto& p : m.vertices) p = R * p;
+}
+
 mesh::TriMesh reference_mesh(const config::CapsuleConfig& c) {
   const auto base = c.base == config::MeshBase::icosahedron ? mesh::Base::icosahedron : mesh::Base::octahedron;
   mesh::TriMesh m = mesh::geodesic_sphere(base, c.level);
@@ -33,6 +40,7 @@ mesh::TriMesh reference_mesh(const config::CapsuleConfig& c) {
     case config::Shape::biconcave: m = mesh::evans_fung(m, evans_fung_rim_radius); break;
   }
   if (c.scheme != config::Scheme::loop) m = subdivision::separate_extraordinary_vertices(m);
+  rotate_about_origin(m, c.orientation);
   for (auto& p : m.vertices) p += Vec3{c.center[0], c.center[1], c.center[2]};
   return m;
 }

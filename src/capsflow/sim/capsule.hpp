@@ -12,13 +12,14 @@
 
 #include "capsflow/config/config.hpp"
 #include "capsflow/membrane/forces.hpp"
+#include "capsflow/mesh/shapes.hpp"
 #include "capsflow/mesh/tri_mesh.hpp"
 #include "capsflow/subdivision/stencils.hpp"
 
 namespace capsflow::sim {
 
 // Rim radius of the Evans-Fung cell whose volume equals the unit sphere's.
-inline constexpr double evans_fung_rim_radius = 1.0 / 0.721622;
+inline constexpr double evans_fung_rim_radius = mesh::evans_fung_unit_volume_rim_radius;
 
 struct Capsule {
   mesh::TriMesh mesh;  // connectivity and reference control points [a]
@@ -33,6 +34,10 @@ struct Capsule {
 
 // G_s = 1/Ca and kappa_B = kappa_hat / G in simulation units (membrane/model.hpp).
 membrane::MembraneModel membrane_model(const config::CapsuleConfig& c);
+// Rotates the shape (centred on the origin) by [[capsule]] orientation =
+// [axis_x, axis_y, axis_z, angle] (core/rotation.hpp), as the packing assumed.
+void rotate_about_origin(mesh::TriMesh& m, const config::Real4& orientation);
+// The shape, rotated by the orientation about its centre, then moved to center.
 mesh::TriMesh reference_mesh(const config::CapsuleConfig& c);
 Capsule make_capsule(const config::CapsuleConfig& c);
 
