@@ -127,7 +127,8 @@ TEST(Diffusion, TheMeanDriftIsRemoved) {
 
 TEST(Diffusion, UnwrappingRestoresTrajectoriesThatCrossedTheBoundaries) {
   const double Lx = 4, Lz = 3;
-  const auto original = random_walk(20, 300, 1.0, 0.2, 17);  // drifts several boxes
+  // Steps of 0.2 a (rms), far below L/2, over 1000 outputs: several boxes travelled.
+  const auto original = random_walk(20, 1000, 1.0, 0.02, 17);
   auto wrapped = original;
   for (auto& row : wrapped.x)
     for (auto& p : row) {

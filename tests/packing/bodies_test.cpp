@@ -41,7 +41,7 @@ TEST(Bodies, BoundingEllipsoidContainsTheGrownShapeInEveryDirection) {
         const Vec3 n{r * std::cos(phi), r * std::sin(phi), z};
         worst = std::min(worst, ellipsoid_support(e, n) - (s.support(n) + margin));
       }
-      EXPECT_GE(worst, 0.0) << "margin " << margin;
+      EXPECT_GE(worst, -1e-12) << "margin " << margin;  // the sphere is its own bound: equal up to rounding
     }
   }
   // Not wastefully loose: the cell's spheroid holds at most 1.7 cell volumes (0 margin).
