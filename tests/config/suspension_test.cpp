@@ -82,3 +82,11 @@ TEST(Orientation, RotatedShapesAreCheckedAgainstTheWalls) {
   EXPECT_NE(message(box + "center = [0.0, 0.2, 0.0]\n").find("through a wall"), std::string::npos);
   EXPECT_NE(message(box + "orientation = [0.0, 0.0, 0.0, 1.0]\n").find("must not be zero"), std::string::npos);
 }
+
+TEST(Suspension, TheExamplesValidateAndPack) {
+  // Catches an example that no longer validates or no longer packs.
+  for (const char* name : {"suspension_small.toml", "suspension_rbc30.toml"}) {
+    const Config cfg = build(load_file(std::string(CAPSFLOW_SOURCE_DIR) + "/examples/" + name));
+    EXPECT_EQ(cfg.capsules.size(), std::string(name) == "suspension_small.toml" ? 6u : 74u) << name;
+  }
+}
