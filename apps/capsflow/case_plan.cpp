@@ -142,8 +142,9 @@ std::string describe(const config::Config& cfg, const CasePlan& plan) {
       if (c.reference_mean_curvature) s += fmt::format(" (kappa_m^R = {:.6g} 1/a)", *c.reference_mean_curvature);
       s += "\n";
     }
-    if (c.inclination != 0.0 || c.orientation != config::Real3{0.0, 0.0, 0.0})
-      s += fmt::format("      orientation {} rad, then inclination {:.6g} rad about z\n", vec3(c.orientation), c.inclination);
+    if (c.inclination != 0.0 || c.orientation[3] != 0.0)
+      s += fmt::format("      orientation {:.6g} rad about ({:.6g}, {:.6g}, {:.6g}), then inclination {:.6g} rad about z\n",
+                       c.orientation[3], c.orientation[0], c.orientation[1], c.orientation[2], c.inclination);
     if (c.thickness) s += fmt::format("      shell thickness h = {:.6g} a\n", *c.thickness);
     if (c.bending_force == config::BendingForceChoice::paper)
       s += "      bending force: the paper's (not the energy gradient; for comparison only)\n";

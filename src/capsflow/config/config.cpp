@@ -6,7 +6,11 @@
 #include <cmath>
 #include <set>
 
+#include "capsflow/config/suspension.hpp"
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/rotation.hpp"
+#include "capsflow/mesh/shapes.hpp"
+#include "capsflow/packing/bodies.hpp"
 
 namespace capsflow::config {
 
@@ -86,7 +90,7 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.bending_reference = parse_enum(rd.get<std::string>("capsule", "bending_reference", i), bending_reference_names);
   c.reference_mean_curvature = rd.optional<double>("capsule", "reference_mean_curvature", i);
   c.inclination = rd.get<double>("capsule", "inclination", i);
-  c.orientation = rd.get<Real3>("capsule", "orientation", i);
+  c.orientation = rd.get<Real4>("capsule", "orientation", i);
   return c;
 }
 
@@ -116,6 +120,12 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.contact.range = rd.get<double>("contact", "range");
   cfg.contact.on_overlap = parse_enum(rd.get<std::string>("contact", "on_overlap"), overlap_action_names);
   if (auto g = rd.raw("contact", "min_gap_warning"); std::holds_alternative<double>(g)) cfg.contact.min_gap_warning = std::get<double>(g);
+  cfg.suspension.count = rd.get<std::int64_t>("suspension", "count");
+  (void)rd.optional<double>("suspension", "volume_fraction");  // used by expand_suspension only
+  cfg.suspension.seed = rd.get<std::int64_t>("suspension", "seed");
+  cfg.suspension.min_gap = rd.get<double>("suspension", "min_gap");
+  cfg.suspension.wall_gap = rd.get<double>("suspension", "wall_gap");
+  cfg.suspension.max_sweeps = rd.get<std::int64_t>("suspension", "max_sweeps");
   auto it = r.arrays.find("capsule");
   const int n = it == r.arrays.end() ? 0 : static_cast<int>(it->second.size());
   for (int i = 0; i < n; ++i) cfg.capsules.push_back(read_capsule(rd, i));
@@ -123,23 +133,25 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   return cfg;
 }
 
-// The smallest distance from the centroid to the membrane, for the wall check
-// (exact for sphere and for a rotated ellipsoid: its half-extent along y is
-// sqrt(sum_k R_yk^2 s_k^2) for semi-axes s_k; the biconcave disc is thinnest
-// at its centre, so only the centroid itself is checked).
-std::optional<double> half_thickness_along_y(const CapsuleConfig& c) {
+// Half-extent of the membrane along y about its centroid: the support
+// function of the exact shape (packing/bodies.hpp) in the direction of y seen
+// from the body frame, for the rotated shape too. The biconcave body of the
+// packing has its symmetry axis along z, the capsule's along y (sim/capsule.cpp
+// turns (x, y, z) -> (x, z, -y)), hence the extra turn A^T.
+double half_height(const CapsuleConfig& c) {
+  if (c.orientation[0] == 0 && c.orientation[1] == 0 && c.orientation[2] == 0) return 0;  // reported by check_cross_keys
+  const auto R = c.rotation();
+  const Vec3 y_in_body{R[1][0], R[1][1], R[1][2]};  // R^T e_y
   switch (c.shape) {
     case Shape::sphere: return 1.0;
-    case Shape::ellipsoid: {
-      if (!c.axes) return std::nullopt;
-      const auto R = c.rotation();
-      double h2 = 0;
-      for (int k = 0; k < 3; ++k) h2 += R[1][k] * R[1][k] * (*c.axes)[k] * (*c.axes)[k];
-      return std::sqrt(h2);
+    case Shape::ellipsoid:
+      return c.axes ? packing::ellipsoid_shape({(*c.axes)[0], (*c.axes)[1], (*c.axes)[2]}).support(y_in_body) : 0.0;
+    case Shape::biconcave: {
+      const Vec3 in_packing_body{y_in_body.x, -y_in_body.z, y_in_body.y};  // A^T (x, y, z) = (x, -z, y)
+      return packing::evans_fung_shape(mesh::evans_fung_unit_volume_rim_radius).support(in_packing_body);
     }
-    case Shape::biconcave: return 0.0;
   }
-  return std::nullopt;
+  return 0;
 }
 
 void check_cross_keys(const Config& cfg) {
@@ -154,8 +166,11 @@ void check_cross_keys(const Config& cfg) {
   const double half_ly = 0.5 * cfg.domain.size[1];
   for (std::size_t i = 0; i < cfg.capsules.size(); ++i) {
     const auto& c = cfg.capsules[i];
+    if (c.orientation[0] == 0 && c.orientation[1] == 0 && c.orientation[2] == 0)
+      problems.push_back(fmt::format("{}: capsule[{}].orientation: the rotation axis (its first three numbers) must not be zero",
+                                     origin("capsule", "orientation", static_cast<int>(i)), i));
     const double y = c.center[1];
-    const double r = half_thickness_along_y(c).value_or(0.0);
+    const double r = half_height(c);
     if (std::abs(y) + r >= half_ly)
       problems.push_back(fmt::format(
           "{}: capsule[{}].center y = {} puts the capsule (half-height {} along y) through a wall; "
@@ -172,27 +187,18 @@ void check_cross_keys(const Config& cfg) {
 }  // namespace
 
 std::array<Real3, 3> CapsuleConfig::rotation() const {
-  // Rodrigues: R(v) = cos t I + sin t [k]x + (1 - cos t) k k^T, k = v / t, t = |v|.
-  const auto& v = orientation;
-  const double t = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  std::array<Real3, 3> Ro{Real3{1, 0, 0}, Real3{0, 1, 0}, Real3{0, 0, 1}};
-  if (t > 0) {
-    const double k[3] = {v[0] / t, v[1] / t, v[2] / t}, c = std::cos(t), s = std::sin(t);
-    const double cross[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) Ro[i][j] = (i == j ? c : 0.0) + s * cross[i][j] + (1 - c) * k[i] * k[j];
-  }
-  const double c = std::cos(inclination), s = std::sin(inclination);
-  const double Rz[3][3] = {{c, -s, 0}, {s, c, 0}, {0, 0, 1}};
-  std::array<Real3, 3> R{};
+  const Vec3 axis{orientation[0], orientation[1], orientation[2]};
+  const bool turned = orientation[3] != 0.0 && norm(axis) > 0;  // a zero axis is refused by check_cross_keys
+  const Mat3 Ro = turned ? rotation_from_axis_angle(axis, orientation[3]) : Mat3::identity();
+  const Mat3 R = rotation_from_axis_angle({0, 0, 1}, inclination) * Ro;
+  std::array<Real3, 3> out{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) R[i][j] += Rz[i][k] * Ro[k][j];
-  return R;
+    for (int j = 0; j < 3; ++j) out[i][j] = R.m[i][j];
+  return out;
 }
 
 Config build(const ResolvedConfig& resolved) {
-  Config cfg = read_all(resolved, nullptr);
+  Config cfg = read_all(expand_suspension(resolved), nullptr);
   check_cross_keys(cfg);
   return cfg;
 }

@@ -132,7 +132,7 @@ struct CapsuleConfig {
   BendingReference bending_reference = BendingReference::initial;  // where kappa_m^R comes from
   std::optional<double> reference_mean_curvature;  // uniform kappa_m^R [1/a], -1/R on a sphere of radius R
   double inclination = 0;  // initial rotation about z through the centroid [rad]
-  Real3 orientation{};     // rotation vector (axis times angle) applied before the inclination [rad]
+  Real4 orientation{0, 0, 1, 0};  // rotation [axis x, y, z (non-zero), angle rad] applied before the inclination
 
   // Ca = mu * shear rate * a / G_s = 3 G, because E h = 3 G_s for the
   // paper's thin neo-Hookean shell (method notes 7.2, 7.5).
@@ -140,9 +140,19 @@ struct CapsuleConfig {
   // Bending modulus in units of G_s a^2: kappa_B / (a^2 G_s) = 3 kappa_hat.
   double bending_over_Gs() const { return 3.0 * bending; }
   // The initial rotation of the shape and its reference about the centroid:
-  // R = R_z(inclination) R(orientation), R(v) the rotation by |v| about v / |v|
+  // R = R_z(inclination) R(orientation), R(orientation) the rotation by its angle about its axis
   // (Rodrigues). Row-major.
   std::array<Real3, 3> rotation() const;
+};
+
+// What [suspension] asked for; after build() the capsules it generated are in
+// Config::capsules and `count` is 0 (config.toml must not pack again).
+struct SuspensionConfig {
+  std::int64_t count = 0;       // capsules to generate; 0 = none
+  std::int64_t seed = 1;
+  double min_gap = 0.1;         // [a] between capsules
+  double wall_gap = 0.3;        // [a] from a membrane to a wall
+  std::int64_t max_sweeps = 20000;
 };
 
 struct Config {
@@ -154,11 +164,14 @@ struct Config {
   OutputConfig output;
   CheckpointConfig checkpoint;
   ContactConfig contact;
+  SuspensionConfig suspension;
   std::vector<CapsuleConfig> capsules;
   ResolvedConfig resolved;  // what the typed values came from, with origins
 };
 
 // Builds the typed config; throws ConfigError listing every cross-key problem.
+// A [suspension] with count > 0 (or a volume_fraction) is expanded first
+// (config/suspension.hpp): `resolved` of the result lists the generated capsules.
 Config build(const ResolvedConfig& resolved);
 
 // Keys read while building (section.key), to prove the builder covers the schema.

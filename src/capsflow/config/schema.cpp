@@ -128,6 +128,27 @@ std::vector<SectionSpec> make_schema() {
                  "Log a warning when a pair's gap falls below this; \"auto\": the smallest grid spacing; 0: never.",
                  Value{std::string("auto")}, non_negative(), {}, std::nullopt, false, "",
                  "Below about one grid spacing the flow between the membranes is not resolved (docs/pairs.md)."}}});
+  s.push_back(
+      {"suspension", false,
+       "A random suspension: count (or volume_fraction) capsules like the single [[capsule]] table (the template), at "
+       "random non-overlapping positions and orientations (docs/suspension.md). Generated when the configuration is "
+       "built: `capsflow config show` and the run's config.toml list every capsule with its center and orientation, "
+       "and count is written as 0 there so that a resumed run does not pack again.",
+       {{"count", Kind::integer, "", "Capsules to generate; 0: none (the [[capsule]] tables are used as given).",
+         Value{std::int64_t{0}}, closed(0, 100000), {}, std::nullopt, false, "volume_fraction", ""},
+        {"volume_fraction", Kind::real, "1",
+         "Target volume fraction N V_capsule / (Lx Ly Lz) instead of count (N is rounded to the nearest integer).",
+         std::nullopt, Range{0.0, 0.74, true, false}, {}, std::nullopt, false, "count",
+         "The paper's 74 cells in 16 x 4 x 16 are 30.3 %."},
+        {"seed", Kind::integer, "", "Seed of the random packing (the same seed gives the same packing).",
+         Value{std::int64_t{1}}, closed(0, 9.0e15), {}, std::nullopt, false, "", ""},
+        {"min_gap", Kind::real, "a", "Least distance between two capsules (between their bounding bodies).",
+         Value{0.1}, non_negative(), {}, std::nullopt, false, "", ""},
+        {"wall_gap", Kind::real, "a", "Least distance from a membrane to a wall.", Value{0.3}, positive(), {},
+         std::nullopt, false, "",
+         "Must exceed the immersed-boundary kernel half-width, 2 grid spacings in y (domain.size[1] / grid.cells[1])."},
+        {"max_sweeps", Kind::integer, "", "Most Monte Carlo sweeps of the packing before it gives up.",
+         Value{std::int64_t{20000}}, closed(1, 1e9), {}, std::nullopt, false, "", ""}}});
 
   const Condition is_ellipsoid{"shape", "ellipsoid"};
   const Condition is_skalak{"law", "skalak"};
@@ -180,11 +201,13 @@ std::vector<SectionSpec> make_schema() {
          Value{0.0}, {}, {}, std::nullopt, false, "",
          "Counter-clockwise in the shear plane. The biconcave cell's symmetry axis starts along y, so its disc "
          "lies in the x-z plane and its inclination theta starts at this angle (docs/rbc.md)."},
-        {"orientation", Kind::real3, "rad",
-         "Rotation vector (axis times angle) turning the capsule about its centroid before the inclination.",
-         Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt, false, "",
-         "E.g. [1.5707963267948966, 0, 0] turns the biconcave cell's axis from y to z (the disc in the shear "
-         "plane); [0, 0, t] is the same as inclination = t."},
+        {"orientation", Kind::real4, "rad",
+         "Initial orientation [axis_x, axis_y, axis_z, angle]: rotation by angle (rad, counter-clockwise looking down "
+         "the axis) about the axis through the capsule's centre, applied before the inclination.",
+         Value{Real4{0.0, 0.0, 1.0, 0.0}}, {}, {}, std::nullopt, false, "",
+         "The axis need not be of unit length but must not be zero. The biconcave cell's symmetry axis is y before "
+         "the rotation (its disc in the x-z plane); [1, 0, 0, 1.5707963267948966] turns it to z (the disc in the "
+         "shear plane); [0, 0, 1, t] is the same as inclination = t. [suspension] writes one per generated capsule."},
         {"length_scale", Kind::choice, "", "What the length unit a is for the biconcave cell.",
          Value{std::string("volume")}, {}, {"volume", "area", "rim"}, is_biconcave, false, "",
          "volume: a is the radius of the sphere of equal volume (rim radius R0 = 1.38577 a); area: of equal area "
@@ -247,6 +270,10 @@ std::string check_allowed(const KeySpec& key, const Value& value) {
       return key.range.contains(std::get<double>(value)) ? "" : range_msg() + " or \"auto\"";
     case Kind::real3:
       for (double x : std::get<Real3>(value))
+        if (!key.range.contains(x)) return "every component " + range_msg();
+      return "";
+    case Kind::real4:
+      for (double x : std::get<Real4>(value))
         if (!key.range.contains(x)) return "every component " + range_msg();
       return "";
     case Kind::integer3:

@@ -21,6 +21,7 @@
 
 #include "capsflow/config/config.hpp"
 #include "capsflow/membrane/forces.hpp"
+#include "capsflow/mesh/shapes.hpp"
 #include "capsflow/mesh/tri_mesh.hpp"
 #include "capsflow/subdivision/stencils.hpp"
 
@@ -30,7 +31,7 @@ namespace capsflow::sim {
 inline constexpr double evans_fung_area = 8.770855;    // [R0^2]
 inline constexpr double evans_fung_volume = 1.574049;  // [R0^3]
 // Rim radius of the Evans-Fung cell whose volume equals the unit sphere's.
-inline constexpr double evans_fung_rim_radius = 1.0 / 0.721622;
+inline constexpr double evans_fung_rim_radius = mesh::evans_fung_unit_volume_rim_radius;
 // The rim radius R0 [a] for each meaning of a.
 double evans_fung_rim_radius_for(config::LengthScale scale);
 
