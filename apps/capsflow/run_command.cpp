@@ -76,13 +76,15 @@ std::pair<long, double> run_fluid_only(const config::Config& cfg, const io::RunD
   fluid::PureFluidCase c{fluid::Grid(static_cast<int>(N[0]), static_cast<int>(N[1]), static_cast<int>(N[2]), L[0], L[1], L[2])};
   c.re = cfg.flow.Re;
   c.dt = fluid_dt(cfg);
+  if (c.re > 0) c.implicitness = sim::viscous_implicitness(cfg, c.dt);
   c.t_end = cfg.time.t_end;
   c.initial = cfg.flow.initial == config::InitialFlow::rest ? fluid::InitialFlow::rest : fluid::InitialFlow::shear;
   c.body_force = cfg.flow.body_force;
   c.every = cfg.output.every;
   c.threads = threads;
   c.planning = cfg.solver.fft_planning == config::FftPlanning::measure ? fluid::Planning::measure : fluid::Planning::estimate;
-  log.write(c.re > 0 ? fmt::format("pure fluid: Navier-Stokes, Re = {}, dt = {}", c.re, c.dt)
+  log.write(c.re > 0 ? fmt::format("pure fluid: Navier-Stokes, Re = {}, dt = {}, viscous terms {}", c.re, c.dt,
+                                    c.implicitness == 1.0 ? "backward Euler" : "Crank-Nicolson")
                      : std::string("pure fluid: Stokes flow (one solve)"));
   std::ofstream csv(dir.file("fluid.csv"));
   if (!csv) throw IoError(fmt::format("cannot write '{}'", dir.file("fluid.csv").string()));
@@ -177,6 +179,9 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   const auto& e = s.estimate();
   log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}), dx = {:.4g}",
                         s.dt(), s.total_steps(), e.dt, e.elastic, e.bending, e.advective, e.dx));
+  if (cfg.flow.Re > 0)
+    log.write(fmt::format("Navier-Stokes viscous terms: {} (solver.viscous_scheme; dt / (Re h^2) = {:.3g})",
+                          s.implicitness() == 1.0 ? "backward Euler" : "Crank-Nicolson", s.dt() / (cfg.flow.Re * e.dx * e.dx)));
   if (resumed) {
     const bool on_schedule = s.steps() % cfg.output.every == 0;
     truncate_series(dir.file("capsules.csv"), s.time(), on_schedule);

@@ -112,6 +112,45 @@ TEST(NavierStokes, SingleFourierModeDecaysAtTheExactRate) {
   }
 }
 
+// Catches: a backward-Euler option that does not damp grid-scale modes (or damps them as weakly
+// as Crank-Nicolson), a wrong explicit weight 1 - beta, and an automatic choice with the
+// threshold dt = Re h^2 on the wrong side. The z-Nyquist mode (-1)^k times a wall mode in y is
+// stepped once at dt = 100 Re h^2: Crank-Nicolson multiplies it by (1 - r)/(1 + r) ~ -0.99,
+// backward Euler by 1/(1 + 2r) ~ 0.0025 (r = dt lambda / (2 Re), lambda ~ 4/h^2 + (pi/Ly)^2).
+TEST(NavierStokes, BackwardEulerDampsTheGridScaleModesThatCrankNicolsonLetsRing) {
+  const Grid g(4, 16, 16, 2.0, 2.0, 2.0);
+  const double re = 0.01, h = g.hz, dt = 100 * re * h * h, A = 1e-3;
+  auto amplitude = [&](const NavierStokes& ns) {
+    double a = 0;
+    for (int k = 0; k < g.nz; ++k) {
+      const int j = g.ny / 2;
+      a += (ns.flow().u.x[g.index(j, 1, k)] - g.y(Location::x_face, j)) * (k % 2 ? -1.0 : 1.0);
+    }
+    return a;
+  };
+  double ratio[2];
+  for (int s = 0; s < 2; ++s) {
+    NavierStokes ns(g, re, dt, 1, Planning::estimate, s == 0 ? 0.5 : 1.0);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        for (int k = 0; k < g.nz; ++k)
+          ns.flow().u.x[g.index(j, i, k)] += A * std::cos(std::numbers::pi * g.y(Location::x_face, j) / g.ly) * (k % 2 ? -1.0 : 1.0);
+    const double before = amplitude(ns);
+    ns.step(StaggeredVector(g));
+    ratio[s] = amplitude(ns) / before;
+    EXPECT_LT(max_abs_divergence(g, ns.flow().u), 1e-12);
+  }
+  std::printf("grid-scale mode after one step at dt = 100 Re h^2: Crank-Nicolson x %.4f, backward Euler x %.5f\n", ratio[0],
+              ratio[1]);
+  EXPECT_LT(ratio[0], -0.95);
+  EXPECT_GT(ratio[1], 0.0);
+  EXPECT_LT(ratio[1], 0.01);
+  EXPECT_EQ(viscous_implicitness(ViscousScheme::automatic, re, dt, h), 1.0);
+  EXPECT_EQ(viscous_implicitness(ViscousScheme::automatic, re, 0.5 * re * h * h, h), 0.5);
+  EXPECT_EQ(viscous_implicitness(ViscousScheme::crank_nicolson, re, dt, h), 0.5);
+  EXPECT_EQ(viscous_implicitness(ViscousScheme::backward_euler, re, 1e-9, h), 1.0);
+}
+
 namespace {
 
 // Runs the manufactured flow from its exact state at t = 0 to tend; returns the final solver state.

@@ -103,6 +103,7 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.flow.initial = parse_enum(rd.get<std::string>("flow", "initial"), initial_flow_names);
   cfg.flow.body_force = rd.get<Real3>("flow", "body_force");
   cfg.solver.fft_planning = parse_enum(rd.get<std::string>("solver", "fft_planning"), fft_planning_names);
+  cfg.solver.viscous_scheme = parse_enum(rd.get<std::string>("solver", "viscous_scheme"), viscous_scheme_names);
   cfg.solver.krylov_tolerance = rd.get<double>("solver", "krylov_tolerance");
   cfg.solver.krylov_max_iterations = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_max_iterations"));
   cfg.solver.krylov_restart = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_restart"));
@@ -230,6 +231,7 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"flow.initial", enum_names(initial_flow_names)},
           {"contact.on_overlap", enum_names(overlap_action_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)},
+          {"solver.viscous_scheme", enum_names(viscous_scheme_names)},
           {"output.fields", enum_names(field_region_names)}};
 }
 

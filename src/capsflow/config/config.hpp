@@ -74,8 +74,15 @@ struct FlowConfig {
   Real3 body_force;    // [mu shear rate / a]
 };
 
+enum class ViscousSchemeChoice { automatic, crank_nicolson, backward_euler };
+inline constexpr std::array<EnumName<ViscousSchemeChoice>, 3> viscous_scheme_names{
+    {{"auto", ViscousSchemeChoice::automatic},
+     {"crank_nicolson", ViscousSchemeChoice::crank_nicolson},
+     {"backward_euler", ViscousSchemeChoice::backward_euler}}};
+
 struct SolverConfig {
   FftPlanning fft_planning;
+  ViscousSchemeChoice viscous_scheme = ViscousSchemeChoice::automatic;  // Navier-Stokes (Re > 0) only
   double krylov_tolerance = 1e-8;   // GMRES relative preconditioned residual (viscosity_ratio != 1)
   int krylov_max_iterations = 200;  // GMRES iterations per solve
   int krylov_restart = 20;          // GMRES restart length

@@ -68,6 +68,13 @@ std::vector<SectionSpec> make_schema() {
                {{"fft_planning", Kind::choice, "", "FFTW planning: estimate (reproducible across processes) or measure (faster transforms, slower start).",
                  Value{std::string("estimate")}, {}, {"estimate", "measure"}, std::nullopt, false, "",
                  "measure plans can differ between processes, so a resumed run is bitwise identical only with estimate."},
+                {"viscous_scheme", Kind::choice, "",
+                 "Time discretisation of the viscous terms of Navier-Stokes (Re > 0): Crank-Nicolson (second order), "
+                 "backward Euler (first order, L-stable), or auto: Crank-Nicolson while dt <= Re h^2, backward Euler beyond.",
+                 Value{std::string("auto")}, {}, {"auto", "crank_nicolson", "backward_euler"}, std::nullopt, false, "",
+                 "h is the smallest grid spacing. Beyond dt = Re h^2 Crank-Nicolson lets grid-scale modes ring, and with "
+                 "the explicit immersed-boundary forces they grow: capsules at Re = 0.01 and 0.001 blew up at dt / (Re h^2) "
+                 "= 48 and 200 (docs/coupling.md). Unused at Re = 0."},
                 {"krylov_tolerance", Kind::real, "1",
                  "GMRES tolerance of the variable-viscosity solve (capsules with viscosity_ratio != 1), relative preconditioned residual.",
                  Value{1e-8}, positive(), {}, std::nullopt, false, "",

@@ -9,19 +9,30 @@
 namespace capsflow::fluid {
 namespace {
 
-StokesCoefficients crank_nicolson(double re, double dt) {
+StokesCoefficients implicit_part(double re, double dt, double beta) {
   if (!(re > 0)) throw ConfigError("Navier-Stokes solver needs Re > 0 (use the Stokes solver for Re = 0)");
   if (!(dt > 0)) throw ConfigError("Navier-Stokes solver needs a positive time step");
-  return {re / dt, 0.5};
+  if (beta != 0.5 && beta != 1.0) throw ConfigError("Navier-Stokes implicitness must be 1/2 (Crank-Nicolson) or 1 (backward Euler)");
+  return {re / dt, beta};
 }
 
 }  // namespace
 
-NavierStokes::NavierStokes(const Grid& grid, double re, double dt, int threads, Planning planning)
+double viscous_implicitness(ViscousScheme scheme, double re, double dt, double h) {
+  switch (scheme) {
+    case ViscousScheme::crank_nicolson: return 0.5;
+    case ViscousScheme::backward_euler: return 1.0;
+    case ViscousScheme::automatic: break;
+  }
+  return dt <= re * h * h ? 0.5 : 1.0;
+}
+
+NavierStokes::NavierStokes(const Grid& grid, double re, double dt, int threads, Planning planning, double implicitness)
     : grid_(grid),
       re_(re),
       dt_(dt),
-      stokes_(grid, crank_nicolson(re, dt), threads, planning),
+      beta_(implicitness),
+      stokes_(grid, implicit_part(re, dt, implicitness), threads, planning),
       flow_(grid),
       adv_(grid),
       adv_prev_(grid) {
@@ -49,7 +60,7 @@ using detail::periodic_row;
 }  // namespace
 
 // One fused pass per component: N^n = Div(u u) (kept for the next step), Lap u, and
-//   rhs = (Re/dt) u' + Lap u'/2 - Re (3/2 N^n - 1/2 N^{n-1}) + f,
+//   rhs = (Re/dt) u' + (1 - beta) Lap u' - Re (3/2 N^n - 1/2 N^{n-1}) + f,
 // written over N^{n-1} (each point reads its N^{n-1} before writing its rhs): one stream less.
 // Same stencils as operators.hpp (advection, laplacian), written with row pointers; fusing them
 // reads u once instead of three times.
@@ -58,14 +69,14 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
   const double ihx2 = ihx * ihx, ihy2 = ihy * ihy, ihz2 = ihz * ihz;
-  const double a = re_ / dt_, re = re_;
+  const double a = re_ / dt_, re = re_, explicit_part = 1.0 - beta_;
   // AB2 weights; the first step has no N^{n-1} and uses N^n alone (adv_prev_ is finite: zeros).
   const double c1 = has_prev_ ? 1.5 : 1.0, c0 = has_prev_ ? 0.5 : 0.0;
   const double ubw = g.wall_u_bottom(), utw = g.wall_u_top();
   const double *U = flow_.u.x.data(), *V = flow_.u.y.data(), *W = flow_.u.z.data();
   auto row = [&](const double* base, int j, int i) { return base + g.index(j, i, 0); };
   auto combine = [&](double u_pert, double lap, double n, double np, double force) __attribute__((always_inline)) {
-    return a * u_pert + 0.5 * lap - re * (c1 * n - c0 * np) + force;
+    return a * u_pert + explicit_part * lap - re * (c1 * n - c0 * np) + force;
   };
   const bool threads = g.plane() * static_cast<std::size_t>(ny) >= 32768;
 #pragma omp parallel for schedule(static) num_threads(stokes_.threads()) if (threads)
@@ -157,7 +168,7 @@ void NavierStokes::step(const StaggeredVector& f) {
 }
 
 void NavierStokes::enable_variable_viscosity(double mu0, KrylovOptions options) {
-  variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, 0.5, mu0, options, stokes_.threads(),
+  variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, beta_, mu0, options, stokes_.threads(),
                                                         Planning::estimate);
   scratch_ = StaggeredVector(grid_);
 }
@@ -166,14 +177,15 @@ KrylovReport NavierStokes::step(const StaggeredVector& f, const ViscosityField& 
   if (!variable_) throw UnsupportedError("NavierStokes: call enable_variable_viscosity before a variable-viscosity step");
   const Grid& g = grid_;
   build_rhs(f);
-  // The explicit Crank-Nicolson half: replace Lap u^n/2 by Div[mu (Grad u^n + Grad u^n^T)]/2.
+  // The explicit part: replace (1 - beta) Lap u^n by (1 - beta) Div[mu (Grad u^n + Grad u^n^T)].
+  const double explicit_part = 1.0 - beta_;
   laplacian(g, flow_.u, g.wall_u_bottom(), g.wall_u_top(), scratch_);
   StaggeredVector& rhs = adv_prev_;  // build_rhs wrote the rhs over N^{n-1}
   for (auto [r, l] : {std::pair{&rhs.x, &scratch_.x}, {&rhs.y, &scratch_.y}, {&rhs.z, &scratch_.z}})
-    for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] -= 0.5 * (*l)[q];
+    for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] -= explicit_part * (*l)[q];
   viscous_stress_divergence(g, mu, flow_.u, g.wall_u_bottom(), g.wall_u_top(), scratch_);
   for (auto [r, l] : {std::pair{&rhs.x, &scratch_.x}, {&rhs.y, &scratch_.y}, {&rhs.z, &scratch_.z}})
-    for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] += 0.5 * (*l)[q];
+    for (std::size_t q = 0; q < r->size(); ++q) (*r)[q] += explicit_part * (*l)[q];
   const KrylovReport rep = variable_->solve(mu, rhs, flow_);
   finish_step();
   return rep;

@@ -5,7 +5,13 @@
 // (units: shear rate 1, viscosity 1, density Re; time in 1/shear rate). One step t -> t + dt:
 //   Re (u^{n+1} - u^n)/dt + Grad p^{n+1/2} - (Lap u^{n+1} + Lap u^n)/2 = f^{n+1/2} - Re (3/2 N^n - 1/2 N^{n-1})
 //   Div u^{n+1} = 0,   N = Div(u u) of the total velocity (base shear terms included).
-// Crank-Nicolson viscous terms, Adams-Bashforth 2 advection (first step: N^{-1} = N^0). The
+// Crank-Nicolson viscous terms, Adams-Bashforth 2 advection (first step: N^{-1} = N^0).
+// Or, with implicitness beta = 1 instead of 1/2, backward-Euler viscous terms (first order in time,
+// L-stable): Re (u^{n+1} - u^n)/dt + Grad p^{n+1} - Lap u^{n+1} = f - Re (3/2 N^n - 1/2 N^{n-1}).
+// Crank-Nicolson multiplies a grid-scale mode by (1 - r)/(1 + r), r = dt k^2 / (2 Re), which tends to
+// -1 once dt >> Re h^2: such modes ring instead of decaying, and coupled to explicit immersed-boundary
+// forces they grow (measured: a capsule at Re = 0.01 blew up at dt / (Re h^2) = 48, one at Re = 0.001
+// at 200, while 32 ran; docs/coupling.md). Backward Euler damps them and tends to the Stokes solve. The
 // velocity-pressure system of each step is solved *coupled and exactly* by the per-mode Stokes
 // solver (alpha = Re/dt, beta = 1/2) for the perturbation u - (y,0,0): there is no splitting, so no
 // projection boundary error at all; the pressure returned is p^{n+1/2}, and no previous pressure is
@@ -23,10 +29,18 @@
 
 namespace capsflow::fluid {
 
+enum class ViscousScheme { automatic, crank_nicolson, backward_euler };
+// The implicitness of the viscous terms: 1/2 for Crank-Nicolson, 1 for backward Euler; automatic:
+// Crank-Nicolson while dt <= Re h^2 (h the smallest grid spacing: the step resolves a grid cell's
+// viscous relaxation), backward Euler beyond, where the flow is quasi-steady on the scale of a step.
+double viscous_implicitness(ViscousScheme scheme, double re, double dt, double h);
+
 class NavierStokes {
  public:
   // re > 0, dt > 0. Starts from the base shear at t = 0.
-  NavierStokes(const Grid& grid, double re, double dt, int threads = 1, Planning planning = Planning::measure);
+  // implicitness: 1/2 Crank-Nicolson, 1 backward Euler (viscous_implicitness below).
+  NavierStokes(const Grid& grid, double re, double dt, int threads = 1, Planning planning = Planning::measure,
+               double implicitness = 0.5);
 
   // One step with the body force f (force per volume) evaluated at time() + dt/2.
   void step(const StaggeredVector& f);
@@ -54,6 +68,7 @@ class NavierStokes {
   void set_steps(long n) { steps_ = n; }
   double dt() const { return dt_; }
   double reynolds() const { return re_; }
+  double implicitness() const { return beta_; }
   const Grid& grid() const { return grid_; }
   StokesSolver& stokes() { return stokes_; }
 
@@ -62,7 +77,7 @@ class NavierStokes {
   void finish_step();
 
   Grid grid_;
-  double re_, dt_;
+  double re_, dt_, beta_;
   StokesSolver stokes_;
   FlowField flow_;
   StaggeredVector adv_, adv_prev_;  // N^n (being built), N^{n-1} (overwritten by the rhs in step)

@@ -44,7 +44,7 @@ long run_pure_fluid(const PureFluidCase& c, const std::function<void(const Fluid
     return 0;
   }
   if (!(c.dt > 0)) throw ConfigError("pure-fluid run: dt must be positive");
-  NavierStokes ns(g, c.re, c.dt, c.threads, c.planning);
+  NavierStokes ns(g, c.re, c.dt, c.threads, c.planning, c.implicitness);
   if (c.initial == InitialFlow::rest) ns.set_rest();
   const long steps = std::max(1L, std::lround(c.t_end / c.dt));
   row(checked(g, ns.flow(), ns.time()));

@@ -21,6 +21,7 @@ struct PureFluidCase {
   Grid grid;
   double re = 0;                                // Reynolds number (density), >= 0
   double dt = 0.01;                             // time step (1/shear rate), used when re > 0
+  double implicitness = 0.5;                    // viscous terms: 1/2 Crank-Nicolson, 1 backward Euler
   double t_end = 1;                             // 1/shear rate
   InitialFlow initial = InitialFlow::shear;
   std::array<double, 3> body_force{0, 0, 0};    // uniform force per volume (mu shear rate / length)

@@ -75,6 +75,16 @@ fluid::Planning planning_of(const config::Config& cfg) {
 
 }  // namespace
 
+double viscous_implicitness(const config::Config& cfg, double dt) {
+  double h = 1e300;
+  for (int d = 0; d < 3; ++d) h = std::min(h, cfg.domain.size[d] / static_cast<double>(cfg.grid.cells[d]));
+  const auto s = cfg.solver.viscous_scheme;
+  const auto scheme = s == config::ViscousSchemeChoice::crank_nicolson   ? fluid::ViscousScheme::crank_nicolson
+                      : s == config::ViscousSchemeChoice::backward_euler ? fluid::ViscousScheme::backward_euler
+                                                                         : fluid::ViscousScheme::automatic;
+  return fluid::viscous_implicitness(scheme, cfg.flow.Re, dt, h);
+}
+
 StepEstimate stable_time_step(const config::Config& cfg) {
   StepEstimate e{};
   double h = 1e300;
@@ -118,7 +128,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
   const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart};
   if (cfg.flow.Re > 0) {
-    ns_ = std::make_unique<fluid::NavierStokes>(grid_, cfg.flow.Re, dt_, threads, planning);
+    ns_ = std::make_unique<fluid::NavierStokes>(grid_, cfg.flow.Re, dt_, threads, planning, viscous_implicitness(cfg, dt_));
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
     else ns_->set_shear();
     if (variable) ns_->enable_variable_viscosity(mu0, krylov);

@@ -54,6 +54,10 @@ struct StepEstimate {
 };
 StepEstimate stable_time_step(const config::Config& cfg);
 
+// The Navier-Stokes viscous implicitness (1/2 Crank-Nicolson, 1 backward Euler) that
+// solver.viscous_scheme gives at time step dt (fluid/navier_stokes.hpp).
+double viscous_implicitness(const config::Config& cfg, double dt);
+
 // One row of capsules.csv (docs/output.md).
 struct CapsuleRow {
   analysis::CapsuleShape shape;
@@ -85,6 +89,8 @@ class Simulation {
   long steps() const { return steps_; }
   long total_steps() const { return total_steps_; }
   double dt() const { return dt_; }
+  // Viscous implicitness of the Navier-Stokes steps (0 for Stokes flow).
+  double implicitness() const { return ns_ ? ns_->implicitness() : 0.0; }
   const StepEstimate& estimate() const { return estimate_; }
   const std::vector<Capsule>& capsules() const { return capsules_; }
   const fluid::Grid& grid() const { return grid_; }
