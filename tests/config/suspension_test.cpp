@@ -75,11 +75,14 @@ TEST(Suspension, RefusesWhatItCannotDo) {
 }
 
 TEST(Orientation, RotatedShapesAreCheckedAgainstTheWalls) {
-  // A biconcave cell (rim radius 1.386) in a 3 a channel: flat (axis along y) it
-  // fits at the centre, edge-on (axis along z, the default) it does not.
+  // A biconcave cell (rim radius 1.386) in a 3 a channel: flat (axis along y, the
+  // default) it fits 0.2 a off the centre, edge-on (axis turned to z or x) it does not.
   const std::string box = "[domain]\nsize = [8.0, 3.0, 8.0]\n[[capsule]]\nshape = \"biconcave\"\n";
-  EXPECT_EQ(message(box + "orientation = [1.0, 0.0, 0.0, 1.5707963267948966]\n"), "");
-  EXPECT_NE(message(box + "center = [0.0, 0.2, 0.0]\n").find("through a wall"), std::string::npos);
+  EXPECT_EQ(message(box), "");
+  EXPECT_EQ(message(box + "center = [0.0, 0.2, 0.0]\n"), "");
+  const std::string off = "center = [0.0, 0.2, 0.0]\n";
+  EXPECT_NE(message(box + off + "orientation = [1.0, 0.0, 0.0, 1.5707963267948966]\n").find("through a wall"), std::string::npos);
+  EXPECT_NE(message(box + off + "inclination = 1.5707963267948966\n").find("through a wall"), std::string::npos);
   EXPECT_NE(message(box + "orientation = [0.0, 0.0, 0.0, 1.0]\n").find("must not be zero"), std::string::npos);
 }
 
