@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -10,6 +11,7 @@
 
 #include "capsflow/config/loader.hpp"
 #include "capsflow/core/error.hpp"
+#include "capsflow/io/csv_table.hpp"
 #include "capsflow/io/json_writer.hpp"
 #include "capsflow/io/run_directory.hpp"
 
@@ -19,62 +21,22 @@ namespace capsflow::app {
 
 namespace {
 
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
-  return out;
-}
-
-// A minimal reader of the columns we need (the generic table reader of io/
-// can replace it): the header's names to indices, then numbers row by row.
-class CsvColumns {
- public:
-  CsvColumns(const std::string& header, const fs::path& file) : file_(file) {
-    const auto names = split_commas(header);
-    for (std::size_t i = 0; i < names.size(); ++i) index_[names[i]] = i;
-  }
-  std::size_t index(const std::string& name) const {
-    auto it = index_.find(name);
-    if (it == index_.end()) throw IoError(fmt::format("'{}' has no column '{}'", file_.string(), name));
-    return it->second;
-  }
-
- private:
-  fs::path file_;
-  std::map<std::string, std::size_t> index_;
-};
-
-double number(const std::vector<std::string>& cells, std::size_t i, const fs::path& file, long line) {
-  char* end = nullptr;
-  const double x = i < cells.size() ? std::strtod(cells[i].c_str(), &end) : 0.0;
-  if (i >= cells.size() || end == cells[i].c_str())
-    throw IoError(fmt::format("{}:{}: column {} is not a number", file.string(), line, i + 1));
-  return x;
-}
-
 }  // namespace
 
 analysis::Trajectories read_trajectories(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw IoError(fmt::format("cannot read '{}'", file.string()));
-  std::string line;
-  if (!std::getline(in, line)) throw IoError(fmt::format("'{}' is empty", file.string()));
-  const CsvColumns cols(line, file);
-  const std::size_t it = cols.index("t"), ic = cols.index("capsule"), ix = cols.index("cx"), iy = cols.index("cy"),
-                    iz = cols.index("cz");
+  const io::CsvTable table = io::CsvTable::read(file);  // IoError when unreadable, empty, or a column is missing
+  const auto &ct = table.column("t"), &cc = table.column("capsule"), &cx = table.column("cx"), &cy = table.column("cy"),
+             &cz = table.column("cz");
   analysis::Trajectories tr;
   std::vector<std::vector<std::pair<std::size_t, Vec3>>> rows;  // per time: (capsule, centroid)
-  for (long n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const auto cells = split_commas(line);
-    const double t = number(cells, it, file, n);
-    if (tr.t.empty() || t != tr.t.back()) {
-      tr.t.push_back(t);
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    for (double v : {ct[r], cc[r], cx[r], cy[r], cz[r]})
+      if (!std::isfinite(v)) throw IoError(fmt::format("'{}': row {} has a cell that is not a number", file.string(), r + 2));
+    if (tr.t.empty() || ct[r] != tr.t.back()) {
+      tr.t.push_back(ct[r]);
       rows.emplace_back();
     }
-    rows.back().push_back({static_cast<std::size_t>(number(cells, ic, file, n)),
-                           {number(cells, ix, file, n), number(cells, iy, file, n), number(cells, iz, file, n)}});
+    rows.back().push_back({static_cast<std::size_t>(cc[r]), {cx[r], cy[r], cz[r]}});
   }
   if (rows.empty()) throw IoError(fmt::format("'{}' has no rows", file.string()));
   const std::size_t n = rows.front().size();

@@ -8,53 +8,28 @@
 #include <string>
 #include <vector>
 
+#include "capsflow/core/error.hpp"
+#include "capsflow/io/csv_table.hpp"
+
 namespace capsflow::app {
 
 namespace {
 
-// A CSV file with a header line, numbers only, columns found by name.
-// (Minimal on purpose: to be replaced by a shared io reader when there is one.)
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return static_cast<int>(i);
-    return -1;
+// The table, or none when the file is missing, unreadable or empty (a run
+// that failed before its first row): the summary then has no pair entry.
+std::optional<io::CsvTable> read_table(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  try {
+    return io::CsvTable::read(file);
+  } catch (const IoError&) {
+    return std::nullopt;
   }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  out.push_back(cell);
-  return out;
 }
 
-std::optional<Table> read_table(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  Table t;
-  std::string line;
-  if (!std::getline(in, line)) return std::nullopt;
-  t.names = split(line);
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto cells = split(line);
-    if (cells.size() != t.names.size()) continue;  // a row cut short by a crash
-    std::vector<double> row;
-    for (const auto& c : cells) row.push_back(std::strtod(c.c_str(), nullptr));
-    t.rows.push_back(std::move(row));
-  }
-  return t;
+bool has_all(const io::CsvTable& t, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (!t.has(n)) return false;
+  return true;
 }
 
 }  // namespace
@@ -62,25 +37,25 @@ std::optional<Table> read_table(const std::filesystem::path& file) {
 std::optional<analysis::PairResult> analyse_pair_run(const std::filesystem::path& run_dir, double Lx, double Lz,
                                                      bool* min_gap_from_contacts) {
   const auto caps = read_table(run_dir / "capsules.csv");
-  if (!caps) return std::nullopt;
-  const int ct = caps->column("t"), cc = caps->column("capsule"), cx = caps->column("cx"), cy = caps->column("cy"),
-            cz = caps->column("cz"), cv = caps->column("volume");
-  if (ct < 0 || cc < 0 || cx < 0 || cy < 0 || cz < 0) return std::nullopt;
+  if (!caps || !has_all(*caps, {"t", "capsule", "cx", "cy", "cz"})) return std::nullopt;
+  const auto &ct = caps->column("t"), &cc = caps->column("capsule"), &cx = caps->column("cx"), &cy = caps->column("cy"),
+             &cz = caps->column("cz");
+  const std::vector<double>* cv = caps->has("volume") ? &caps->column("volume") : nullptr;
   // Rows come in output steps, one per capsule; pair them by time.
   std::vector<double> t;
   std::vector<Vec3> c0, c1;
   double volume[2] = {0, 0};
-  for (const auto& row : caps->rows) {
-    const int k = static_cast<int>(row[cc]);
+  for (std::size_t r = 0; r < caps->rows(); ++r) {
+    const int k = static_cast<int>(cc[r]);
     if (k < 0 || k > 1) return std::nullopt;  // not a two-capsule run
-    const Vec3 c{row[cx], row[cy], row[cz]};
+    const Vec3 c{cx[r], cy[r], cz[r]};
     if (k == 0) {
-      t.push_back(row[ct]);
+      t.push_back(ct[r]);
       c0.push_back(c);
     } else if (c1.size() < c0.size()) {
       c1.push_back(c);
     }
-    if (cv >= 0 && volume[k] == 0) volume[k] = row[cv];
+    if (cv && volume[k] == 0) volume[k] = (*cv)[r];
   }
   const std::size_t n = std::min(c0.size(), c1.size());
   t.resize(n);
@@ -92,12 +67,12 @@ std::optional<analysis::PairResult> analyse_pair_run(const std::filesystem::path
   gap.radii = 0;
   for (double v : volume) gap.radii += v > 0 ? std::cbrt(3.0 * v / (4.0 * std::numbers::pi)) : 1.0;
   bool from_contacts = false;
-  if (const auto con = read_table(run_dir / "contacts.csv")) {
-    const int gt = con->column("t"), ga = con->column("capsule_a"), gb = con->column("capsule_b"), gg = con->column("gap");
-    if (gt >= 0 && ga >= 0 && gb >= 0 && gg >= 0) {
+  if (const auto con = read_table(run_dir / "contacts.csv"); con && has_all(*con, {"t", "capsule_a", "capsule_b", "gap"})) {
+    {
+      const auto &gt = con->column("t"), &ga = con->column("capsule_a"), &gb = con->column("capsule_b"), &gg = con->column("gap");
       std::map<double, double> at;  // t -> gap of the pair (0, 1)
-      for (const auto& row : con->rows)
-        if (row[ga] == 0 && row[gb] == 1) at[row[gt]] = row[gg];
+      for (std::size_t row = 0; row < con->rows(); ++row)
+        if (ga[row] == 0 && gb[row] == 1) at[gt[row]] = gg[row];
       std::vector<double> g(n, std::nan(""));
       for (std::size_t i = 0; i < n; ++i)
         if (auto it = at.find(t[i]); it != at.end()) {
