@@ -133,11 +133,19 @@ def fig8_table(runs):
     if len(done) >= 3:
         h = np.array([r.config["domain"]["size"][0] / r.cells for r in done])
         D = np.array([r.steady("D", 1.0)[0] for r in done])
+        steps = np.diff(D)
+        monotone = bool(np.all(steps > 0) or np.all(steps < 0))
+        print("\nChanges of D (mean over the last unit of time) from one resolution to the next: "
+              + ", ".join(f"{a.cells}^3 -> {b.cells}^3: {d:+.4f}" for a, b, d in zip(done, done[1:], steps)) + ".")
         p, D_inf, C = observed_order(h, D)
-        print(f"\nObserved convergence of D (mean over the last unit of time), fit D = D_inf + C h^p over"
-              f" {len(done)} resolutions: p = {p:.2f}, D_inf = {D_inf:.4f}, C = {C:.4f}.")
-        for r, d in zip(done, D):
-            print(f"- {r.cells}^3: D - D_inf = {d - D_inf:+.4f}")
+        at_edge = p <= 0.25 + 1e-9 or p >= 4.0 - 1e-9
+        if monotone and not at_edge:
+            print(f"Observed convergence, fit D = D_inf + C h^p over {len(done)} resolutions: p = {p:.2f},"
+                  f" D_inf = {D_inf:.4f}, C = {C:.4f}.")
+        else:
+            print(f"No observed order: the sequence is {'monotone' if monotone else 'not monotone'} and the"
+                  f" power-law fit ends at the edge of its range (p = {p:.2f}); the finest two differ by"
+                  f" {abs(steps[-1]):.4f} ({100 * abs(steps[-1]) / D[-1]:.2f} %).")
     print()
 
 
