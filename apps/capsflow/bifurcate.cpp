@@ -176,13 +176,7 @@ int run_bifurcate(const BifurcateOptions& opt) {
     return 0;
   }
   fs::create_directories(bif.common.out);
-  RunnerOptions ro;
-  ro.executable = fs::read_symlink("/proc/self/exe");
-  ro.base_config = bif.common.base;
-  ro.jobs = bif.common.jobs;
-  ro.threads = bif.common.threads;
-  ro.log_dir = bif.common.out / "logs";
-  CaseRunner runner(ro);
+  CaseRunner runner(campaign_runner_options(bif.common));
   std::map<std::string, std::pair<std::size_t, double>> asked;  // case name -> height, y0
   const auto ask = [&](std::size_t h) {
     for (double y : heights[h].bisection.queries()) {

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "campaign_file.hpp"
 #include "capsflow/config/config.hpp"
 #include "capsflow/config/loader.hpp"
 #include "capsflow/core/error.hpp"
@@ -78,6 +79,16 @@ const char* to_string(CaseStatus s) {
     case CaseStatus::failed: return "failed";
   }
   return "failed";
+}
+
+RunnerOptions campaign_runner_options(const CampaignCommon& common) {
+  RunnerOptions ro;
+  ro.executable = fs::read_symlink("/proc/self/exe");
+  ro.base_config = common.base;
+  ro.jobs = common.jobs;
+  ro.threads = common.threads;
+  ro.log_dir = common.out / "logs";
+  return ro;
 }
 
 bool case_is_finished(const fs::path& run_dir, const std::string& fingerprint) {

@@ -38,6 +38,11 @@ struct RunnerOptions {
   std::filesystem::path log_dir;     // the children's stdout+stderr: LOG_DIR/<name>.log
 };
 
+// The options of a campaign's runner: this executable, the campaign's base,
+// jobs and threads, and the children's logs in OUT/logs.
+struct CampaignCommon;
+RunnerOptions campaign_runner_options(const CampaignCommon& common);
+
 // Whether run_dir/summary.json says finished with this fingerprint.
 bool case_is_finished(const std::filesystem::path& run_dir, const std::string& fingerprint);
 

@@ -15,9 +15,7 @@ ContactOutput::ContactOutput(const config::Config& cfg, const std::filesystem::p
   active_ = true;
   every_ = std::max<std::int64_t>(1, cfg.contact.every);
   stop_on_overlap_ = cfg.contact.on_overlap == config::OverlapAction::stop;
-  double h = 1e300;
-  for (int d = 0; d < 3; ++d) h = std::min(h, cfg.domain.size[d] / static_cast<double>(cfg.grid.cells[d]));
-  warn_below_ = cfg.contact.min_gap_warning.value_or(h);
+  warn_below_ = cfg.contact.min_gap_warning.value_or(cfg.smallest_spacing());
   finder_ = std::make_unique<sim::ContactFinder>(cfg.domain.size[0], cfg.domain.size[2], cfg.contact.range);
   const auto file = run_dir / "contacts.csv";
   csv_.open(file, resumed ? std::ios::app : std::ios::trunc);

@@ -64,9 +64,7 @@ io::JsonObject summary(const std::string& status, const config::Config& cfg, int
 // are implicit, so they set no limit).
 double fluid_dt(const config::Config& cfg) {
   if (cfg.time.dt) return *cfg.time.dt;
-  double h = 1e300;
-  for (int d = 0; d < 3; ++d) h = std::min(h, cfg.domain.size[d] / static_cast<double>(cfg.grid.cells[d]));
-  return 0.25 * h / (0.5 * cfg.domain.size[1]);
+  return 0.25 * cfg.smallest_spacing() / (0.5 * cfg.domain.size[1]);
 }
 
 // A case without capsules: the fluid alone; writes fluid.csv row by row.

@@ -209,12 +209,7 @@ int run_sweep(const SweepOptions& opt) {
   }
   fs::create_directories(sweep.common.out);
   const fs::path table = sweep.common.out / "sweep.csv";
-  RunnerOptions ro;
-  ro.executable = fs::read_symlink("/proc/self/exe");
-  ro.base_config = sweep.common.base;
-  ro.jobs = sweep.common.jobs;
-  ro.threads = sweep.common.threads;
-  ro.log_dir = sweep.common.out / "logs";
+  const RunnerOptions ro = campaign_runner_options(sweep.common);
   CaseRunner runner(ro);
   std::vector<CaseOutcome> outcomes;
   int first_failure = 0;

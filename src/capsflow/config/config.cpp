@@ -187,6 +187,12 @@ void check_cross_keys(const Config& cfg) {
 
 }  // namespace
 
+double Config::smallest_spacing() const {
+  double h = domain.size[0] / static_cast<double>(grid.cells[0]);
+  for (int d = 1; d < 3; ++d) h = std::min(h, domain.size[d] / static_cast<double>(grid.cells[d]));
+  return h;
+}
+
 std::array<Real3, 3> CapsuleConfig::rotation() const {
   const Vec3 axis{orientation[0], orientation[1], orientation[2]};
   const bool turned = orientation[3] != 0.0 && norm(axis) > 0;  // a zero axis is refused by check_cross_keys

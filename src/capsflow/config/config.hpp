@@ -163,6 +163,10 @@ struct SuspensionConfig {
 };
 
 struct Config {
+  // The smallest grid spacing min_d L_d / N_d [a]: it sets the time-step limits,
+  // the viscous scheme and the default contact-warning gap.
+  double smallest_spacing() const;
+
   DomainConfig domain;
   GridConfig grid;
   FlowConfig flow;

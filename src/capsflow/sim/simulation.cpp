@@ -76,8 +76,7 @@ fluid::Planning planning_of(const config::Config& cfg) {
 }  // namespace
 
 double viscous_implicitness(const config::Config& cfg, double dt) {
-  double h = 1e300;
-  for (int d = 0; d < 3; ++d) h = std::min(h, cfg.domain.size[d] / static_cast<double>(cfg.grid.cells[d]));
+  const double h = cfg.smallest_spacing();
   const auto s = cfg.solver.viscous_scheme;
   const auto scheme = s == config::ViscousSchemeChoice::crank_nicolson   ? fluid::ViscousScheme::crank_nicolson
                       : s == config::ViscousSchemeChoice::backward_euler ? fluid::ViscousScheme::backward_euler
@@ -87,8 +86,7 @@ double viscous_implicitness(const config::Config& cfg, double dt) {
 
 StepEstimate stable_time_step(const config::Config& cfg) {
   StepEstimate e{};
-  double h = 1e300;
-  for (int d = 0; d < 3; ++d) h = std::min(h, cfg.domain.size[d] / static_cast<double>(cfg.grid.cells[d]));
+  const double h = cfg.smallest_spacing();
   e.dx = h;
   e.elastic = e.bending = 1e300;
   for (const auto& c : cfg.capsules) {
