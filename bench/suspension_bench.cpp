@@ -1,6 +1,7 @@
 // Wall time of one coupled step of the paper's suspension set-up (16 x 4 x 16
 // box, 128 x 32 x 128 grid, biconcave cells of 1280 elements, G = 0.1,
-// bending 0.01, Re = 0.001) against the number of cells (1, 8, 32, 74),
+// bending 0.01, Skalak C = 10, Re = 0.001, contact repulsion: the settings of
+// examples/suspension_rbc30.toml) against the number of cells (1, 8, 32, 74),
 // packed by [suspension] as the example does. Reported per step and per
 // unit of shear-rate time (the automatic step, 1/64 here); times linear in
 // N mean the capsule work scales and the fluid solve is shared.
@@ -20,8 +21,9 @@ namespace {
 config::Config suspension_case(int cells) {
   return config::build(config::load_string(
       fmt::format("[domain]\nsize = [16.0, 4.0, 16.0]\n[grid]\ncells = [128, 32, 128]\n[flow]\nRe = 0.001\n"
-                  "[time]\nt_end = 1000.0\n[suspension]\ncount = {}\nwall_gap = 0.3\n"
-                  "[[capsule]]\nshape = \"biconcave\"\nlevel = 3\nG = 0.1\nbending = 0.01\n",
+                  "[time]\nt_end = 1000.0\n[repulsion]\nstrength = 30.0\nrange = 0.25\n"
+                  "[suspension]\ncount = {}\nseed = 1\nmin_gap = 0.2\nwall_gap = 0.26\n"
+                  "[[capsule]]\nshape = \"biconcave\"\nlevel = 3\nlaw = \"skalak\"\narea_dilation = 10.0\nG = 0.1\nbending = 0.01\n",
                   cells),
       "suspension_bench"));
 }

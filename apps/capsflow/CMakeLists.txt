@@ -1,4 +1,4 @@
-add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp motion_summary.cpp pair_summary.cpp contact_output.cpp
+add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp motion_summary.cpp pair_summary.cpp contact_output.cpp quality_watch.cpp
   case_runner.cpp campaign_file.cpp sweep.cpp bifurcate_bisection.cpp bifurcate.cpp info.cpp surface_command.cpp
   material_command.cpp cli.cpp signals.cpp plots.cpp analyze_command.cpp)
 target_include_directories(capsflow_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

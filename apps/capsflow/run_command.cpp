@@ -24,6 +24,7 @@
 #include "case_plan.hpp"
 #include "plots.hpp"
 #include "contact_output.hpp"
+#include "quality_watch.hpp"
 #include "post_analysis.hpp"
 #include "signals.hpp"
 #include "commands.hpp"
@@ -103,15 +104,15 @@ std::pair<long, double> run_fluid_only(const config::Config& cfg, const io::RunD
 
 // capsules.csv: one row per capsule per output step. Units in docs/output.md.
 std::string capsule_csv_header() {
-  return "t,capsule,cx,cy,cz,D,theta,volume,area,L,B,energy,max_force,phase,max_curvature,max_tension,min_angle,max_area_ratio";
+  return "t,capsule,cx,cy,cz,D,theta,volume,area,L,B,energy,max_force,phase,max_curvature,max_tension,min_angle,max_area_ratio,contact_force";
 }
 
 std::string capsule_csv_row(double t, std::size_t c, const sim::CapsuleRow& r) {
   const auto& s = r.shape;
   return fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-                     "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
+                     "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
                      t, c, s.centroid.x, s.centroid.y, s.centroid.z, s.D, s.theta, s.volume, s.area, s.L, s.B, r.energy,
-                     r.max_force, r.phase, r.max_curvature, r.max_tension, r.min_angle, r.max_area_ratio);
+                     r.max_force, r.phase, r.max_curvature, r.max_tension, r.min_angle, r.max_area_ratio, r.contact_force);
 }
 
 struct CapsuleRunResult {
@@ -175,8 +176,11 @@ long kept_snapshots(const sim::Simulation& s, std::int64_t every) {
 int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, sim::Simulation& s,
                   bool resumed, CapsuleRunResult& progress_out) {
   const auto& e = s.estimate();
-  log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}), dx = {:.4g}",
-                        s.dt(), s.total_steps(), e.dt, e.elastic, e.bending, e.advective, e.dx));
+  log.write(fmt::format("time step {:.6g} ({} steps); estimate {:.6g} = min(elastic {:.3g}, bending {:.3g}, advective {:.3g}, repulsion {:.3g}), dx = {:.4g}",
+                        s.dt(), s.total_steps(), e.dt, e.elastic, e.bending, e.advective, e.repulsion, e.dx));
+  if (s.repulsion().active())
+    log.write(fmt::format("contact repulsion: strength {:.3g}, range {:.3g} a between membranes, {:.3g} a from the kernel's wall layer",
+                          cfg.repulsion.strength, s.repulsion().range(), s.repulsion().wall_range()));
   if (cfg.flow.Re > 0)
     log.write(fmt::format("Navier-Stokes viscous terms: {} (solver.viscous_scheme; dt / (Re h^2) = {:.3g})",
                           s.implicitness() == 1.0 ? "backward Euler" : "Crank-Nicolson", s.dt() / (cfg.flow.Re * e.dx * e.dx)));
@@ -202,11 +206,13 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
     fields.emplace(dir.path(), s.grid(), cfg.output.fields, resumed ? kept_snapshots(s, cfg.output.fields_every) : -1);
   const auto write_fields = [&] { fields->write(s.steps(), s.time(), s.flow(), s.viscosity().centre); };
   ContactOutput contacts(cfg, dir.path(), log, resumed);  // contacts.csv, overlap checks (two or more capsules)
+  QualityWatch quality(cfg.quality, log);
   const std::string fingerprint = cfg.resolved.continuation_fingerprint();
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
     const auto rows = s.capsule_rows();
     for (std::size_t c = 0; c < rows.size(); ++c) caps << capsule_csv_row(s.time(), c, rows[c]) << '\n';
+    quality.check(s.steps(), s.time(), rows);
     fl << fluid::fluid_csv_row(s.fluid_diagnostics()) << '\n';
     caps.flush();  // a crash loses at most the current rows
     fl.flush();

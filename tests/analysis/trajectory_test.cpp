@@ -59,6 +59,20 @@ TEST(Trajectory, Reversing) {
   EXPECT_NEAR(p.final_offset, 1.0, 1e-9);
 }
 
+TEST(Trajectory, IncompleteReversalThenCrossingIsCrossing) {
+  // Near y0c (Ly = 5a): dy dips below zero while the pair approaches, recovers, and then the pair
+  // passes (dx from -10 to +9) with dy back at its initial sign. Catches a classifier that calls
+  // every double sign change an orbit in progress (undetermined stops the bisection).
+  const auto r = make([](double t) { return t < 10 ? -10 + 0.7 * t : -3 + 1.2 * (t - 10); },
+                      [](double t) { return 0.7 - 0.8 * std::exp(-std::pow((t - 8) / 3, 2)) + 0.5 * std::exp(-std::pow((t - 12.5) / 2, 2)); },
+                      20);
+  const auto p = classify(r);
+  EXPECT_EQ(p.outcome, PairOutcome::crossing) << p.reason;
+  // The same path stopped before it separates, or ending with dy reversed, stays undetermined.
+  const auto half = make([](double t) { return -10 + t; }, [](double t) { return 0.7 * std::cos(std::numbers::pi * t / 20); }, 20);
+  EXPECT_EQ(classify(half).outcome, PairOutcome::undetermined) << classify(half).reason;
+}
+
 TEST(Trajectory, Rotation) {
   // Orbiting at distance 2.5, clockwise as the shear turns them, through 8 rad.
   const auto r = make([](double t) { return 2.5 * std::cos(std::numbers::pi - 0.1 - t); },

@@ -185,7 +185,7 @@ TEST(CampaignExamples, AreValid) {
   }
   if (fs::exists(examples / "pair_spheres.toml")) {
     const auto b = read_bifurcation_file(examples / "pair_bifurcation.toml");
-    EXPECT_EQ(b.heights, (std::vector<double>{10.0, 20.0}));
+    EXPECT_EQ(b.heights, (std::vector<double>{5.0, 10.0}));
     ++checked;
   }
   if (checked == 0) GTEST_SKIP() << "the examples' base configurations are not in this tree yet";

@@ -42,6 +42,8 @@ check_png(tools.plot_streamlines ${O}/stream.png ${TOOLS_PY} ${T}/plot_streamlin
 check_png(tools.plot_streamlines_capsule_frame ${O}/stream_c.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_RUN} --step 20
   --frame capsule --out ${O}/stream_c.png)
 check_png(tools.plot_shapes_refined ${O}/shapes_r.png ${TOOLS_PY} ${T}/plot_shapes.py ${TOOLS_RUN} --refined --out ${O}/shapes_r.png)
+# Fig. 21-style snapshot: capsules wrapped into the box by their centroids, both fields side by side.
+check_png(tools.plot_suspension ${O}/suspension.png ${TOOLS_PY} ${T}/plot_suspension.py ${TOOLS_RUN} --out ${O}/suspension.png)
 check_png(tools.plot_streamlines_volume ${O}/stream_v.png ${TOOLS_PY} ${T}/plot_streamlines.py ${TOOLS_VOLUME_RUN}
   --out ${O}/stream_v.png)
 # The XDMF files parsed as XML with every HDF5 reference and shape checked (tools/check_xdmf.py).

@@ -122,6 +122,14 @@ PairResult classify_pair(const RelativeTrajectory& r, const GapSource& source, c
   } else if (dy_flipped && !dx_flipped) {
     res.outcome = PairOutcome::reversing;
     res.reason = fmt::format("dy changed sign at t = {:.4g} while dx kept its sign", r.t[first_dy]) + settled;
+  } else if (dx_flipped && dy_flipped && separated && sign(r.dy[end]) == sy) {
+    // Near y0c a pair starts to reverse (dy dips through zero), recovers and then passes: it
+    // ends on the far side in x with dy of its initial sign, and apart again (seen at
+    // Ly = 5a, y0 = 0.3625, docs/pairs.md). An orbit in progress would end with dy reversed.
+    res.outcome = PairOutcome::crossing;
+    res.reason = fmt::format("dx changed sign at t = {:.4g} and the pair separated with dy of its initial sign "
+                             "(dy changed sign on the way: a reversal that did not complete)",
+                             r.t[first_dx]);
   } else if (dx_flipped && dy_flipped) {
     res.outcome = PairOutcome::undetermined;
     res.reason = fmt::format("dx and dy both changed sign (turned {:.2f} rad, less than a full orbit): run longer", turning);

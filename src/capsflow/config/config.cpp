@@ -121,6 +121,11 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.contact.range = rd.get<double>("contact", "range");
   cfg.contact.on_overlap = parse_enum(rd.get<std::string>("contact", "on_overlap"), overlap_action_names);
   if (auto g = rd.raw("contact", "min_gap_warning"); std::holds_alternative<double>(g)) cfg.contact.min_gap_warning = std::get<double>(g);
+  cfg.repulsion.strength = rd.get<double>("repulsion", "strength");
+  if (auto v = rd.raw("repulsion", "range"); std::holds_alternative<double>(v)) cfg.repulsion.range = std::get<double>(v);
+  if (auto v = rd.raw("repulsion", "wall_range"); std::holds_alternative<double>(v)) cfg.repulsion.wall_range = std::get<double>(v);
+  cfg.quality.min_angle_warning = rd.get<double>("quality", "min_angle_warning");
+  cfg.quality.max_area_ratio_warning = rd.get<double>("quality", "max_area_ratio_warning");
   cfg.suspension.count = rd.get<std::int64_t>("suspension", "count");
   (void)rd.optional<double>("suspension", "volume_fraction");  // used by expand_suspension only
   cfg.suspension.seed = rd.get<std::int64_t>("suspension", "seed");

@@ -118,6 +118,19 @@ struct ContactConfig {
   std::optional<double> min_gap_warning;  // [a]; nullopt = the smallest grid spacing; 0 = never
 };
 
+// Short-range repulsion between membranes and from the walls (sim/repulsion.hpp).
+struct RepulsionConfig {
+  double strength = 30.0;            // traction at zero gap [mu shear rate a]; 0: off
+  std::optional<double> range;       // [a]; nullopt = twice the smallest grid spacing
+  std::optional<double> wall_range;  // [a]; nullopt = range
+};
+
+// Mesh-quality warnings of a run (apps/capsflow/quality_watch.hpp); 0: never.
+struct QualityConfig {
+  double min_angle_warning = 10.0;      // [deg]
+  double max_area_ratio_warning = 1.5;  // [1]
+};
+
 struct CapsuleConfig {
   Shape shape;
   std::optional<Real3> axes;  // ellipsoid semi-axes [a]
@@ -175,6 +188,8 @@ struct Config {
   OutputConfig output;
   CheckpointConfig checkpoint;
   ContactConfig contact;
+  RepulsionConfig repulsion;
+  QualityConfig quality;
   SuspensionConfig suspension;
   std::vector<CapsuleConfig> capsules;
   ResolvedConfig resolved;  // what the typed values came from, with origins

@@ -135,6 +135,37 @@ std::vector<SectionSpec> make_schema() {
                  "Log a warning when a pair's gap falls below this; \"auto\": the smallest grid spacing; 0: never.",
                  Value{std::string("auto")}, non_negative(), {}, std::nullopt, false, "",
                  "Below about one grid spacing the flow between the membranes is not resolved (docs/pairs.md)."}}});
+  s.push_back({"repulsion", false,
+               "Short-range repulsion that keeps membranes apart and away from the walls (docs/suspension.md, "
+               "\"Contact forces\"): a control point closer than `range` to another capsule's limit surface, or closer "
+               "than `wall_range` to the edge of the layer the immersed-boundary kernel cannot enter (2 h_y from a wall), "
+               "is pushed away with the traction strength (1 - d/range)^2 times its area.",
+               {{"strength", Kind::real, "mu shear rate a",
+                 "Traction at zero gap (the push per unit membrane area); 0 turns the repulsion off.",
+                 Value{30.0}, non_negative(), {}, std::nullopt, false, "",
+                 "Its stiffness 2 strength / range limits the time step to 2 range / strength (time.dt = \"auto\" "
+                 "respects it). Far apart (gap > range) it adds nothing, so runs without close approaches are unchanged bit for bit."},
+                {"range", Kind::real_or_auto, "a",
+                 "Gap below which two membranes repel; \"auto\": twice the smallest grid spacing h.",
+                 Value{std::string("auto")}, positive(), {}, std::nullopt, false, "",
+                 "Two membranes closer than about h move with the same interpolated velocity: the flow cannot slide them "
+                 "past each other, and equal and opposite pushes cancel on the grid. The force must act where the gap is "
+                 "still resolved (about 2 h) to keep them apart; it stands in for the lubrication film the grid cannot represent."},
+                {"wall_range", Kind::real_or_auto, "a",
+                 "Distance from the kernel's excluded wall layer (2 h_y) below which a membrane is pushed from the wall; \"auto\": range.",
+                 Value{std::string("auto")}, positive(), {}, std::nullopt, false, "",
+                 "A control point that still reaches the excluded layer stops the run (ib/transfer.cpp)."}}});
+  s.push_back({"quality", false,
+               "Warnings in log.txt when a membrane mesh degrades (the columns min_angle and max_area_ratio of capsules.csv), "
+               "checked at every output row; each capsule is reported once each time it crosses a threshold.",
+               {{"min_angle_warning", Kind::real, "deg",
+                 "Warn when a capsule's smallest control-triangle angle falls below this; 0: never.",
+                 Value{10.0}, closed(0, 60), {}, std::nullopt, false, "",
+                 "The icosahedral red-cell mesh starts at 31.9 deg; in the 74-cell suspension cells dipped below 10 deg from "
+                 "shear-rate time 12 on, and the worst reached 2 deg before the run stopped at 29.5 (docs/suspension.md)."},
+                {"max_area_ratio_warning", Kind::real, "1",
+                 "Warn when a capsule's largest local area dilation J / J_ref exceeds this; 0: never.",
+                 Value{1.5}, non_negative(), {}, std::nullopt, false, "", ""}}});
   s.push_back(
       {"suspension", false,
        "A random suspension: count (or volume_fraction) capsules like the single [[capsule]] table (the template), at "

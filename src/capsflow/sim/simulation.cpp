@@ -96,12 +96,20 @@ StepEstimate stable_time_step(const config::Config& cfg) {
     if (kappa_B > 0) e.bending = std::min(e.bending, slow * h * h * h / kappa_B);
   }
   e.advective = 0.25 * h / (0.5 * cfg.domain.size[1]);
-  e.dt = std::min({e.elastic, e.bending, e.advective, cfg.time.t_end});
+  const auto& rep = cfg.repulsion;
+  const RepulsionRanges r = repulsion_ranges(rep, h);
+  e.repulsion = rep.strength > 0 ? 2.0 * std::min(r.range, r.wall_range) / rep.strength : 1e300;
+  e.dt = std::min({e.elastic, e.bending, e.advective, e.repulsion, cfg.time.t_end});
   return e;
 }
 
 Simulation::Simulation(const config::Config& cfg, int threads, std::optional<double> dt_override)
-    : cfg_(cfg), grid_(make_grid(cfg)), f_(grid_), mu_(grid_) {
+    : cfg_(cfg),
+      grid_(make_grid(cfg)),
+      f_(grid_),
+      mu_(grid_),
+      repulsion_(cfg.repulsion, cfg.smallest_spacing(), cfg.domain.size[0], cfg.domain.size[1], cfg.domain.size[2],
+                 ib::support_half_width(ib::Kernel::peskin4) * grid_.hy) {
   std::size_t largest = 0;
   for (const auto& c : cfg.capsules) {
     capsules_.push_back(make_capsule(c));
@@ -161,15 +169,22 @@ void Simulation::track_markers() {
 
 const fluid::FlowField& Simulation::flow() const { return ns_ ? ns_->flow() : stokes_flow_; }
 
+// Membrane forces of every capsule first: the repulsion needs all their limit surfaces.
+void Simulation::compute_forces() {
+  for (std::size_t c = 0; c < capsules_.size(); ++c) {
+    capsules_[c].forces->compute(capsules_[c].x, capsules_[c].F);
+    check_membrane(c);
+  }
+  repulsion_.add(capsules_);
+}
+
 void Simulation::spread_forces() {
   std::fill(f_.x.begin(), f_.x.end(), 0.0);
   std::fill(f_.y.begin(), f_.y.end(), 0.0);
   std::fill(f_.z.begin(), f_.z.end(), 0.0);
   double* target[3] = {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()};  // y: skip the bottom wall level
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
-    Capsule& cap = capsules_[c];
-    cap.forces->compute(cap.x, cap.F);
-    check_membrane(c);
+    const Capsule& cap = capsules_[c];
     values_.resize(cap.x.size());  // within the capacity reserved at set-up
     for (int d = 0; d < 3; ++d) {
       for (std::size_t i = 0; i < cap.x.size(); ++i) values_[i] = cap.F[i][d];
@@ -246,6 +261,7 @@ void Simulation::interpolate_velocities() {
 }
 
 void Simulation::step() {
+  compute_forces();
   spread_forces();
   solve_fluid();
   interpolate_velocities();
@@ -291,6 +307,7 @@ std::vector<CapsuleRow> Simulation::capsule_rows() const {
       r.max_area_ratio = std::max(r.max_area_ratio, strain.area_dilation[e]);
     }
     r.min_angle = min_triangle_angle(c.mesh.faces, c.x);
+    if (repulsion_.active() && k < repulsion_.force_on().size()) r.contact_force = repulsion_.force_on()[k];
     rows.push_back(r);
   }
   return rows;

@@ -3,7 +3,8 @@
 // wall-bounded shear flow, coupled by the immersed boundary.
 //
 // One step (explicit, second order for Stokes flow):
-//   1. membrane forces F_I at the control points X^n of every capsule;
+//   1. membrane forces F_I at the control points X^n of every capsule, plus the
+//      short-range repulsion between membranes and from the walls (sim/repulsion.hpp);
 //   2. spread F onto the three face grids (ib::spread);
 //   2b. when a capsule has viscosity ratio lambda != 1: the viscosity
 //       mu = 1 + sum_c (lambda_c - 1) I_c from the indicators of the surfaces
@@ -32,6 +33,7 @@
 #include "capsflow/fluid/viscosity.hpp"
 #include "capsflow/sim/capsule.hpp"
 #include "capsflow/sim/indicator.hpp"
+#include "capsflow/sim/repulsion.hpp"
 
 namespace capsflow::sim {
 
@@ -40,6 +42,8 @@ namespace capsflow::sim {
 //   h^3 / kappa_B   (bending: mu h^3 / kappa_B),
 //   0.25 h / (Ly/2) (a marker at the wall speed moves h/4 per step; also the
 //                    advective limit of Navier-Stokes),
+//   2 range / strength (the contact repulsion's stiffness, sim/repulsion.hpp;
+//                    only when repulsion.strength > 0),
 // with h the smallest grid spacing, then shortened so that t_end is a whole
 // number of steps. The immersed boundary filters membrane modes finer than
 // the grid, so h, not the mesh edge, sets the limits. The factors were set by
@@ -50,7 +54,7 @@ namespace capsflow::sim {
 // elastic and bending limits shrink by (1 + lambda)/2; for lambda > 1 they are
 // kept as at lambda = 1 (longer limits would be allowed; we stay conservative).
 struct StepEstimate {
-  double dt, elastic, bending, advective, dx;
+  double dt, elastic, bending, advective, repulsion, dx;
 };
 StepEstimate stable_time_step(const config::Config& cfg);
 
@@ -68,6 +72,7 @@ struct CapsuleRow {
   double max_tension = 0;    // largest principal tension over the quadrature points [G_s]
   double min_angle = 0;      // smallest angle of the control-mesh triangles [rad]
   double max_area_ratio = 0; // largest local area dilation J / Jbar at the quadrature points [1]
+  double contact_force = 0;  // total |repulsive force| from other membranes and the walls [mu shear rate a^2]
 };
 
 class Simulation {
@@ -109,8 +114,10 @@ class Simulation {
   double mean_krylov_iterations() const { return steps_ > 0 ? static_cast<double>(krylov_total_) / steps_ : 0.0; }
   // The viscosity of the last step (mu = 1 everywhere before the first, or at lambda = 1).
   const fluid::ViscosityField& viscosity() const { return mu_; }
+  const Repulsion& repulsion() const { return repulsion_; }
 
  private:
+  void compute_forces();
   void spread_forces();
   void check_membrane(std::size_t capsule) const;
   void build_viscosity();
@@ -132,6 +139,7 @@ class Simulation {
   long krylov_total_ = 0;
   ib::Lattice lattice_[3];
   std::vector<Capsule> capsules_;
+  Repulsion repulsion_;
   std::vector<double> values_, component_;  // scratch, sized once
   std::vector<std::string> marker_names_;   // "capsule c control point", for error messages
   std::vector<std::string> quadrature_names_;  // "capsule c quadrature point" (indicator)

@@ -1,0 +1,141 @@
+#include "capsflow/sim/repulsion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace capsflow::sim {
+
+namespace {
+
+// A_p: a third of the area of each control triangle at p [a^2].
+void control_point_areas(const std::vector<mesh::Face>& faces, const std::vector<Vec3>& x, std::vector<double>& area) {
+  area.assign(x.size(), 0.0);  // same size every step: no allocation after the first
+  for (const auto& f : faces) {
+    const double third = norm(cross(x[f[1]] - x[f[0]], x[f[2]] - x[f[0]])) / 6.0;
+    for (int k = 0; k < 3; ++k) area[f[k]] += third;
+  }
+}
+
+}  // namespace
+
+double repulsion_traction(double strength, double range, double d) {
+  if (d >= range) return 0.0;
+  if (d <= 0.0) return strength;
+  const double s = 1.0 - d / range;
+  return strength * s * s;
+}
+
+RepulsionRanges repulsion_ranges(const config::RepulsionConfig& cfg, double h) {
+  const double range = cfg.range.value_or(2.0 * h);
+  return {range, cfg.wall_range.value_or(range)};
+}
+
+Repulsion::Repulsion(const config::RepulsionConfig& cfg, double h, double Lx, double Ly, double Lz, double wall_layer)
+    : strength_(cfg.strength),
+      range_(repulsion_ranges(cfg, h).range),
+      wall_range_(repulsion_ranges(cfg, h).wall_range),
+      Lx_(Lx),
+      Lz_(Lz),
+      wall_edge_(0.5 * Ly - wall_layer) {}
+
+void Repulsion::find_neighbours(const std::vector<Capsule>& capsules) {
+  const int n = static_cast<int>(capsules.size());
+  for (int a = 0; a < n; ++a) {
+    neighbours_[a].clear();  // keeps its capacity
+    if (n < 2) continue;
+    const Vec3 ca = 0.5 * (lo_[a] + hi_[a]);
+    for (int b = 0; b < n; ++b) {
+      if (b == a) continue;
+      // Markers are never wrapped (capsules travel many periods in a long run): start from the
+      // image of b nearest to a, then its neighbours, so that a box straddling a period is covered.
+      const Vec3 cb = 0.5 * (samples_[b].lo + samples_[b].hi);
+      const double nx = std::round((ca.x - cb.x) / Lx_), nz = std::round((ca.z - cb.z) / Lz_);
+      for (int ix = -1; ix <= 1; ++ix)
+        for (int iz = -1; iz <= 1; ++iz) {
+          const Vec3 shift{(nx + ix) * Lx_, 0.0, (nz + iz) * Lz_};
+          if (box_distance(lo_[a], hi_[a], samples_[b].lo, samples_[b].hi, shift) < range_)
+            neighbours_[a].push_back({b, shift});
+        }
+    }
+  }
+}
+
+// F_p += A_p P(d) n_q against every neighbour (sim/repulsion.hpp); returns the total |push|.
+double Repulsion::push_from_capsules(Capsule& cap, int a) {
+  double total = 0;
+  const double range2 = range_ * range_;
+  for (const Neighbour& nb : neighbours_[a]) {
+    const SurfaceSamples& s = samples_[nb.b];
+    const double reach = range_ + s.bin;  // the nearest sample may lie up to a bin beside the foot of p
+    for (std::size_t i = 0; i < cap.x.size(); ++i) {
+      const Vec3 p = cap.x[i] - nb.shift;  // p in the frame of b's unshifted samples
+      double out2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        const double e = std::max({s.lo[d] - p[d], 0.0, p[d] - s.hi[d]});
+        out2 += e * e;
+      }
+      if (out2 >= range2) continue;
+      double dist2 = 0;
+      const int q = s.nearest(p, reach, dist2);
+      if (q < 0) continue;
+      const double traction = repulsion_traction(strength_, range_, dot(p - s.x[q], s.n[q]));
+      if (traction == 0.0) continue;
+      const Vec3 push = (area_[a][i] * traction) * s.n[q];
+      cap.F[i] += push;
+      total += norm(push);
+      ++pushed_of_[a];
+    }
+  }
+  return total;
+}
+
+double Repulsion::push_from_walls(Capsule& cap, int a) {
+  if (std::max(-lo_[a].y, hi_[a].y) <= wall_edge_ - wall_range_) return 0.0;
+  double total = 0;
+  for (std::size_t i = 0; i < cap.x.size(); ++i) {
+    const double y = cap.x[i].y;
+    const double traction = repulsion_traction(strength_, wall_range_, wall_edge_ - std::abs(y));
+    if (traction == 0.0) continue;
+    const double push = area_[a][i] * traction;
+    cap.F[i].y += y > 0 ? -push : push;
+    total += push;
+    ++pushed_of_[a];
+  }
+  return total;
+}
+
+void Repulsion::add(std::vector<Capsule>& capsules) {
+  const int n = static_cast<int>(capsules.size());
+  if (!active() || n == 0) return;
+  if (static_cast<int>(samples_.size()) != n) {  // first call: size everything once
+    samples_.resize(n);
+    lo_.resize(n);
+    hi_.resize(n);
+    neighbours_.resize(n);
+    area_.resize(n);
+    force_on_.resize(n);
+    pushed_of_.resize(n);
+  }
+#pragma omp parallel for schedule(dynamic)
+  for (int a = 0; a < n; ++a) {
+    const Capsule& cap = capsules[a];
+    samples_[a].assign(*cap.stencils, cap.forces->jets());
+    lo_[a] = hi_[a] = cap.x[0];
+    for (const auto& p : cap.x)
+      for (int d = 0; d < 3; ++d) {
+        lo_[a][d] = std::min(lo_[a][d], p[d]);
+        hi_[a][d] = std::max(hi_[a][d], p[d]);
+      }
+    control_point_areas(cap.mesh.faces, cap.x, area_[a]);
+  }
+  find_neighbours(capsules);
+#pragma omp parallel for schedule(dynamic)
+  for (int a = 0; a < n; ++a) {
+    pushed_of_[a] = 0;
+    force_on_[a] = push_from_capsules(capsules[a], a) + push_from_walls(capsules[a], a);
+  }
+  pushed_ = 0;
+  for (long k : pushed_of_) pushed_ += k;
+}
+
+}  // namespace capsflow::sim
