@@ -113,9 +113,9 @@ TEST(Repulsion, PairPushIsTheIntegralOfTheLawAndBalances) {
   // The force on the fluid at capsule 0 points away from capsule 1 (-x).
   EXPECT_LT(f0.x, 0);
   EXPECT_GT(f1.x, 0);
-  // 1280 elements, control points slightly outside the limit surface
-  // (they see a gap about 0.01 a wider than the limit surfaces'): within 25 %.
-  EXPECT_NEAR(-f0.x, exact, 0.25 * exact);
+  // 1280 elements, control points slightly outside the limit surface (they see a gap about
+  // 0.01 a wider than the limit surfaces'): 6.5 % low measured, 10 % allowed.
+  EXPECT_NEAR(-f0.x, exact, 0.10 * exact);
   EXPECT_NEAR(f0.x + f1.x, 0.0, 1e-12 * exact);      // mirror-symmetric set-up: exact balance
   // Along the line of centres, up to the sampling: the nearest sample lies up to rho = 0.09 a
   // beside the foot of a point, its normal tilted by up to rho / R, and the tilts cancel only on

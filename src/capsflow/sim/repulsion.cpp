@@ -119,7 +119,7 @@ void Repulsion::add(std::vector<Capsule>& capsules) {
 #pragma omp parallel for schedule(dynamic)
   for (int a = 0; a < n; ++a) {
     const Capsule& cap = capsules[a];
-    samples_[a].assign(*cap.stencils, cap.forces->jets());
+    if (n > 1) samples_[a].assign(*cap.stencils, cap.forces->jets());  // a lone capsule only meets the walls
     lo_[a] = hi_[a] = cap.x[0];
     for (const auto& p : cap.x)
       for (int d = 0; d < 3; ++d) {
