@@ -98,6 +98,14 @@ int SurfaceSamples::nearest(const Vec3& p, double reach, double& dist2) const {
   return best;
 }
 
+int SurfaceSamples::tangent_gap(const Vec3& p, double range, double reach, double& d) const {
+  if (box_distance2(p, lo, hi) > range * range) return -1;
+  double d2 = 0;
+  const int q = nearest(p, reach, d2);
+  if (q >= 0) d = dot(p - x[q], n[q]);
+  return q;
+}
+
 double box_distance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b, const Vec3& shift) {
   double s = 0;
   for (int d = 0; d < 3; ++d) {
@@ -111,16 +119,11 @@ bool pair_gap(const SurfaceSamples& a, const SurfaceSamples& b, const Vec3& shif
               Vec3& where) {
   bool found = false;
   gap = range;
-  const double range2 = range * range;
   // Samples of `from` (displaced by `offset`) against the surface `to`.
   const auto sweep = [&](const SurfaceSamples& from, const Vec3& offset, const SurfaceSamples& to) {
     for (std::size_t i = 0; i < from.x.size(); ++i) {
-      const Vec3 p = from.x[i] + offset;
-      if (box_distance2(p, to.lo, to.hi) > range2) continue;
-      double d2 = 0;
-      const int q = to.nearest(p, range, d2);
-      if (q < 0) continue;
-      const double d = dot(p - to.x[q], to.n[q]);  // signed distance to q's tangent plane
+      double d = 0;
+      if (to.tangent_gap(from.x[i] + offset, range, range, d) < 0) continue;
       if (d < gap) {
         gap = d;
         where = from.x[i];
@@ -144,24 +147,18 @@ const std::vector<ContactPair>& ContactFinder::measure(const std::vector<Capsule
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
       const SurfaceSamples &A = samples_[i], &B = samples_[j];
-      // The nearest image of b's box centre, then its neighbours (positions are not wrapped).
-      const Vec3 d = 0.5 * (B.lo + B.hi) - 0.5 * (A.lo + A.hi);
-      const double kx0 = -std::round(d.x / Lx_), kz0 = -std::round(d.z / Lz_);
       ContactPair best{static_cast<int>(i), static_cast<int>(j), range_, {}, {}};
       bool found = false;
-      for (int kx = -1; kx <= 1; ++kx)
-        for (int kz = -1; kz <= 1; ++kz) {
-          const Vec3 shift{(kx0 + kx) * Lx_, 0.0, (kz0 + kz) * Lz_};
-          if (box_distance(A.lo, A.hi, B.lo, B.hi, shift) >= range_) continue;
-          double gap = 0;
-          Vec3 where;
-          if (pair_gap(A, B, shift, range_, gap, where) && gap < best.gap) {
-            best.gap = gap;
-            best.where = where;
-            best.shift = shift;
-            found = true;
-          }
+      for_each_close_image(A.lo, A.hi, B.lo, B.hi, Lx_, Lz_, range_, [&](const Vec3& shift) {
+        double gap = 0;
+        Vec3 where;
+        if (pair_gap(A, B, shift, range_, gap, where) && gap < best.gap) {
+          best.gap = gap;
+          best.where = where;
+          best.shift = shift;
+          found = true;
         }
+      });
       if (found) pairs_.push_back(best);
     }
   return pairs_;

@@ -29,6 +29,7 @@
 // thousand for the paper's 74 cells: negligible); the samples of each
 // capsule are binned once per check, and a sample is only tested against the
 // other capsule when it lies within `range` of that capsule's box.
+#include <cmath>
 #include <vector>
 
 #include "capsflow/core/vec3.hpp"
@@ -52,6 +53,9 @@ struct SurfaceSamples {
   void assign(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets);
   // The sample nearest to p within distance `reach` [a]; -1 if none. `dist2`: its squared distance.
   int nearest(const Vec3& p, double reach, double& dist2) const;
+  // The signed gap d = (p - q) . n_q of p to the tangent plane of its nearest sample q (< 0:
+  // p inside), for p within `range` of the box and q within `reach` of p; returns q, or -1.
+  int tangent_gap(const Vec3& p, double range, double reach, double& d) const;
 
   std::vector<int> scratch_;  // bin fill counters, kept to avoid reallocation
 };
@@ -67,6 +71,22 @@ struct ContactPair {
 
 // Distance between two axis-aligned boxes, the second shifted [a] (0 if they overlap).
 double box_distance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b, const Vec3& shift);
+
+// Calls visit(shift) for each periodic image b + shift of box b (shift a multiple of Lx along x
+// and of Lz along z) that comes within `range` [a] of box a: the image of b's centre nearest to
+// a's and its eight neighbours, so that boxes straddling a period are covered. Positions are
+// never wrapped (capsules travel many periods in a long run), hence the nearest image first.
+template <class Visit>
+void for_each_close_image(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b, double Lx, double Lz,
+                          double range, Visit&& visit) {
+  const Vec3 d = 0.5 * (lo_b + hi_b) - 0.5 * (lo_a + hi_a);
+  const double kx0 = -std::round(d.x / Lx), kz0 = -std::round(d.z / Lz);
+  for (int kx = -1; kx <= 1; ++kx)
+    for (int kz = -1; kz <= 1; ++kz) {
+      const Vec3 shift{(kx0 + kx) * Lx, 0.0, (kz0 + kz) * Lz};
+      if (box_distance(lo_a, hi_a, lo_b, hi_b, shift) < range) visit(shift);
+    }
+}
 
 // Smallest signed gap between a and the image b + shift, counting only
 // samples within `range` [a] of the other surface; false if there is none.

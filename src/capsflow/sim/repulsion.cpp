@@ -43,42 +43,24 @@ void Repulsion::find_neighbours(const std::vector<Capsule>& capsules) {
   for (int a = 0; a < n; ++a) {
     neighbours_[a].clear();  // keeps its capacity
     if (n < 2) continue;
-    const Vec3 ca = 0.5 * (lo_[a] + hi_[a]);
-    for (int b = 0; b < n; ++b) {
-      if (b == a) continue;
-      // Markers are never wrapped (capsules travel many periods in a long run): start from the
-      // image of b nearest to a, then its neighbours, so that a box straddling a period is covered.
-      const Vec3 cb = 0.5 * (samples_[b].lo + samples_[b].hi);
-      const double nx = std::round((ca.x - cb.x) / Lx_), nz = std::round((ca.z - cb.z) / Lz_);
-      for (int ix = -1; ix <= 1; ++ix)
-        for (int iz = -1; iz <= 1; ++iz) {
-          const Vec3 shift{(nx + ix) * Lx_, 0.0, (nz + iz) * Lz_};
-          if (box_distance(lo_[a], hi_[a], samples_[b].lo, samples_[b].hi, shift) < range_)
-            neighbours_[a].push_back({b, shift});
-        }
-    }
+    for (int b = 0; b < n; ++b)
+      if (b != a)
+        for_each_close_image(lo_[a], hi_[a], samples_[b].lo, samples_[b].hi, Lx_, Lz_, range_,
+                             [&](const Vec3& shift) { neighbours_[a].push_back({b, shift}); });
   }
 }
 
 // F_p += A_p P(d) n_q against every neighbour (sim/repulsion.hpp); returns the total |push|.
 double Repulsion::push_from_capsules(Capsule& cap, int a) {
   double total = 0;
-  const double range2 = range_ * range_;
   for (const Neighbour& nb : neighbours_[a]) {
     const SurfaceSamples& s = samples_[nb.b];
     const double reach = range_ + s.bin;  // the nearest sample may lie up to a bin beside the foot of p
     for (std::size_t i = 0; i < cap.x.size(); ++i) {
-      const Vec3 p = cap.x[i] - nb.shift;  // p in the frame of b's unshifted samples
-      double out2 = 0;
-      for (int d = 0; d < 3; ++d) {
-        const double e = std::max({s.lo[d] - p[d], 0.0, p[d] - s.hi[d]});
-        out2 += e * e;
-      }
-      if (out2 >= range2) continue;
-      double dist2 = 0;
-      const int q = s.nearest(p, reach, dist2);
+      double d = 0;
+      const int q = s.tangent_gap(cap.x[i] - nb.shift, range_, reach, d);  // in b's unshifted frame
       if (q < 0) continue;
-      const double traction = repulsion_traction(strength_, range_, dot(p - s.x[q], s.n[q]));
+      const double traction = repulsion_traction(strength_, range_, d);
       if (traction == 0.0) continue;
       const Vec3 push = (area_[a][i] * traction) * s.n[q];
       cap.F[i] += push;
