@@ -104,15 +104,17 @@ std::pair<long, double> run_fluid_only(const config::Config& cfg, const io::RunD
 
 // capsules.csv: one row per capsule per output step. Units in docs/output.md.
 std::string capsule_csv_header() {
-  return "t,capsule,cx,cy,cz,D,theta,volume,area,L,B,energy,max_force,phase,max_curvature,max_tension,min_angle,max_area_ratio,contact_force";
+  return "t,capsule,cx,cy,cz,D,theta,volume,area,L,B,energy,max_force,phase,max_curvature,max_tension,min_angle,max_area_ratio,contact_force,"
+         "volume_shift,contact_shift";
 }
 
 std::string capsule_csv_row(double t, std::size_t c, const sim::CapsuleRow& r) {
   const auto& s = r.shape;
   return fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-                     "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
+                     "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
                      t, c, s.centroid.x, s.centroid.y, s.centroid.z, s.D, s.theta, s.volume, s.area, s.L, s.B, r.energy,
-                     r.max_force, r.phase, r.max_curvature, r.max_tension, r.min_angle, r.max_area_ratio, r.contact_force);
+                     r.max_force, r.phase, r.max_curvature, r.max_tension, r.min_angle, r.max_area_ratio, r.contact_force,
+                     r.volume_shift, r.contact_shift);
 }
 
 struct CapsuleRunResult {

@@ -40,6 +40,7 @@ add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp analysis/mo
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options fmt::fmt)
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/membrane_output.cpp
-  sim/field_output.cpp sim/contact.cpp sim/repulsion.cpp)
+  sim/field_output.cpp sim/contact.cpp sim/repulsion.cpp
+  sim/volume_correction.cpp sim/separation.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)

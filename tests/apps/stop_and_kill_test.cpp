@@ -221,13 +221,15 @@ TEST_F(StopAndKill, KillNineAtAnyMomentLeavesNothingCorrupt) {
   EXPECT_NE(read(r / "summary.json").find("\"steps\": 120"), std::string::npos) << read(r / "summary.json");
 }
 
-// A run stopped by a blow-up check (here the volume check with a tiny limit:
-// the immersed boundary changes this capsule's volume by 1e-5 between steps 60
-// and 80) keeps its checkpoints and outputs intact and says what, where, when.
+// A run stopped by a blow-up check (here the volume check with a tiny limit and
+// the volume correction off: the immersed boundary then changes this capsule's
+// volume by 1e-5 between steps 60 and 80) keeps its checkpoints and outputs
+// intact and says what, where, when.
 TEST_F(StopAndKill, BlowUpKeepsTheLastGoodCheckpointAndOutputs) {
   const fs::path r = dir / "r";
   auto args = with({"run", "--out", r.string()}, case_args());
-  args.insert(args.end(), {"--set", "time.max_volume_change=1e-5", "--set", "checkpoint.every=20"});
+  args.insert(args.end(), {"--set", "time.max_volume_change=1e-5", "--set", "checkpoint.every=20", "--set",
+                           "correction.volume=false"});
   EXPECT_EQ(run(args, dir / "r.log"), 4) << read(dir / "r.log");
   const std::string out = read(dir / "r.log");
   EXPECT_NE(out.find("capsule 0 changed its volume by -"), std::string::npos) << out;

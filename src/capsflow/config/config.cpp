@@ -74,6 +74,7 @@ CapsuleConfig read_capsule(const Reader& rd, int i) {
   c.base = parse_enum(rd.get<std::string>("capsule", "base", i), base_names);
   c.level = static_cast<int>(rd.get<std::int64_t>("capsule", "level", i));
   c.scheme = parse_enum(rd.get<std::string>("capsule", "scheme", i), scheme_names);
+  c.quadrature = parse_enum(rd.get<std::string>("capsule", "quadrature", i), quadrature_names);
   c.law = parse_enum(rd.get<std::string>("capsule", "law", i), law_names);
   c.area_dilation = rd.optional<double>("capsule", "area_dilation", i);
   c.thickness = rd.optional<double>("capsule", "thickness", i);
@@ -124,6 +125,10 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.repulsion.strength = rd.get<double>("repulsion", "strength");
   if (auto v = rd.raw("repulsion", "range"); std::holds_alternative<double>(v)) cfg.repulsion.range = std::get<double>(v);
   if (auto v = rd.raw("repulsion", "wall_range"); std::holds_alternative<double>(v)) cfg.repulsion.wall_range = std::get<double>(v);
+  cfg.correction.volume = rd.get<bool>("correction", "volume");
+  if (auto v = rd.raw("correction", "min_gap"); std::holds_alternative<double>(v)) cfg.correction.min_gap = std::get<double>(v);
+  if (auto v = rd.raw("correction", "wall_gap"); std::holds_alternative<double>(v)) cfg.correction.wall_gap = std::get<double>(v);
+  cfg.correction.sweeps = static_cast<int>(rd.get<std::int64_t>("correction", "sweeps"));
   cfg.quality.min_angle_warning = rd.get<double>("quality", "min_angle_warning");
   cfg.quality.max_area_ratio_warning = rd.get<double>("quality", "max_area_ratio_warning");
   cfg.suspension.count = rd.get<std::int64_t>("suspension", "count");
@@ -224,6 +229,7 @@ std::vector<std::string> keys_read_by_build(const ResolvedConfig& resolved) {
 const char* to_string(Shape v) { return enum_name(v, shape_names); }
 const char* to_string(MeshBase v) { return enum_name(v, base_names); }
 const char* to_string(Scheme v) { return enum_name(v, scheme_names); }
+const char* to_string(QuadratureChoice v) { return enum_name(v, quadrature_names); }
 const char* to_string(Law v) { return enum_name(v, law_names); }
 const char* to_string(BendingForceChoice v) { return enum_name(v, bending_force_names); }
 const char* to_string(LengthScale v) { return enum_name(v, length_scale_names); }
@@ -234,6 +240,7 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
   return {{"capsule.shape", enum_names(shape_names)},
           {"capsule.base", enum_names(base_names)},
           {"capsule.scheme", enum_names(scheme_names)},
+          {"capsule.quadrature", enum_names(quadrature_names)},
           {"capsule.law", enum_names(law_names)},
           {"capsule.bending_force", enum_names(bending_force_names)},
           {"capsule.length_scale", enum_names(length_scale_names)},

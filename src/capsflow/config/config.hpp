@@ -37,6 +37,11 @@ inline constexpr std::array<EnumName<MeshBase>, 2> base_names{
     {{"icosahedron", MeshBase::icosahedron}, {"octahedron", MeshBase::octahedron}}};
 inline constexpr std::array<EnumName<Scheme>, 3> scheme_names{
     {{"modified_loop", Scheme::modified_loop}, {"loop", Scheme::loop}, {"paper", Scheme::paper}}};
+enum class QuadratureChoice { barycentre, three_point, six_point };
+inline constexpr std::array<EnumName<QuadratureChoice>, 3> quadrature_names{
+    {{"barycentre", QuadratureChoice::barycentre},
+     {"three_point", QuadratureChoice::three_point},
+     {"six_point", QuadratureChoice::six_point}}};
 inline constexpr std::array<EnumName<Law>, 3> law_names{
     {{"neo_hookean", Law::neo_hookean}, {"skalak", Law::skalak}, {"shell", Law::shell}}};
 inline constexpr std::array<EnumName<BendingForceChoice>, 2> bending_force_names{
@@ -125,6 +130,15 @@ struct RepulsionConfig {
   std::optional<double> wall_range;  // [a]; nullopt = range
 };
 
+// Kinematic corrections applied after each step's marker advance (sim/volume_correction.hpp,
+// sim/separation.hpp): per-capsule volume conservation and a minimum membrane gap.
+struct CorrectionConfig {
+  bool volume = true;              // restore each capsule's initial volume every step
+  std::optional<double> min_gap;   // [a] between limit surfaces; nullopt = half the smallest grid spacing; 0: off
+  std::optional<double> wall_gap;  // [a] of control points from the kernel's wall layer; nullopt = min_gap
+  int sweeps = 4;                  // separation sweeps per step
+};
+
 // Mesh-quality warnings of a run (apps/capsflow/quality_watch.hpp); 0: never.
 struct QualityConfig {
   double min_angle_warning = 10.0;      // [deg]
@@ -137,6 +151,7 @@ struct CapsuleConfig {
   MeshBase base;
   int level;
   Scheme scheme;
+  QuadratureChoice quadrature = QuadratureChoice::barycentre;  // per element, for forces and geometry
   Law law;
   std::optional<double> area_dilation;  // Skalak C
   std::optional<double> thickness;      // thin shell h [a]
@@ -189,6 +204,7 @@ struct Config {
   CheckpointConfig checkpoint;
   ContactConfig contact;
   RepulsionConfig repulsion;
+  CorrectionConfig correction;
   QualityConfig quality;
   SuspensionConfig suspension;
   std::vector<CapsuleConfig> capsules;
@@ -206,6 +222,7 @@ std::vector<std::string> keys_read_by_build(const ResolvedConfig& resolved);
 const char* to_string(Shape);
 const char* to_string(MeshBase);
 const char* to_string(Scheme);
+const char* to_string(QuadratureChoice);
 const char* to_string(Law);
 const char* to_string(BendingForceChoice);
 const char* to_string(LengthScale);

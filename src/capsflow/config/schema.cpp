@@ -155,6 +155,30 @@ std::vector<SectionSpec> make_schema() {
                  "Distance from the kernel's excluded wall layer (2 h_y) below which a membrane is pushed from the wall; \"auto\": range.",
                  Value{std::string("auto")}, positive(), {}, std::nullopt, false, "",
                  "A control point that still reaches the excluded layer stops the run (ib/transfer.cpp)."}}});
+  s.push_back({"correction", false,
+               "Kinematic corrections after each step's marker advance (docs/suspension.md, \"Corrections\"): each capsule's "
+               "volume is restored to its initial value, and membranes are kept at least `min_gap` apart (limit surface to "
+               "limit surface) and off the walls' kernel layer, by the smallest control-point displacements that do it.",
+               {{"volume", Kind::boolean, "",
+                 "Restore each capsule's limit-surface volume to its initial value every step (the immersed boundary leaks "
+                 "volume slowly: 1-5 % per 20 shear times at h = a/4).",
+                 Value{true}, {}, {}, std::nullopt, false, "",
+                 "The displacement is along the gradient of the volume with respect to the control points (the smallest "
+                 "that restores it to first order), lagged by one step: the volume stays within one step's drift of the "
+                 "initial one. capsules.csv's volume_shift sums its size."},
+                {"min_gap", Kind::real_or_auto, "a",
+                 "Smallest gap between the limit surfaces of two capsules; closer points are moved apart along the other "
+                 "surface's normal; \"auto\": half the smallest grid spacing; 0: off.",
+                 Value{std::string("auto")}, non_negative(), {}, std::nullopt, false, "",
+                 "A kinematic non-overlap constraint, not a force: it adds no stiffness, so it does not shorten the time "
+                 "step, and it changes nothing where capsules are farther apart than min_gap. capsules.csv's contact_shift "
+                 "is the centroid displacement it imposed."},
+                {"wall_gap", Kind::real_or_auto, "a",
+                 "Smallest distance of a control point from the layer 2 h_y at each wall that the immersed-boundary kernel "
+                 "may not enter; \"auto\": min_gap; 0: off.",
+                 Value{std::string("auto")}, non_negative(), {}, std::nullopt, false, "", ""},
+                {"sweeps", Kind::integer, "", "Separation sweeps per step (each re-measures the gaps it corrected).",
+                 Value{std::int64_t{4}}, closed(1, 100), {}, std::nullopt, false, "", ""}}});
   s.push_back({"quality", false,
                "Warnings in log.txt when a membrane mesh degrades (the columns min_angle and max_area_ratio of capsules.csv), "
                "checked at every output row; each capsule is reported once each time it crosses a threshold.",
@@ -211,6 +235,13 @@ std::vector<SectionSpec> make_schema() {
          Value{std::string("modified_loop")}, {}, {"modified_loop", "loop", "paper"}, std::nullopt, false, "",
          "loop: original Loop (1987); modified_loop: Loop's bounded-curvature scheme (MSR-TR-2001-24); "
          "paper: the hybrid evaluation the paper describes (docs/method notes, section 5.4)."},
+        {"quadrature", Kind::choice, "",
+         "Quadrature rule per element for the membrane energy, forces and the limit-surface samples: the paper's "
+         "one point (barycentre), or 3 or 6 points.",
+         Value{std::string("barycentre")}, {}, {"barycentre", "three_point", "six_point"}, std::nullopt, false, "",
+         "One point per element gives the strain 3 conditions per element for the 12 control points its patch "
+         "depends on; modes of the control mesh that leave the strain at the barycentres nearly unchanged cost "
+         "nearly no energy (docs/suspension.md, \"Mesh health\"). More points cost proportionally more."},
         {"law", Kind::choice, "", "In-plane constitutive law.", Value{std::string("neo_hookean")}, {},
          {"neo_hookean", "skalak", "shell"}, std::nullopt, false, "",
          "shell: the paper's 3-D neo-Hookean thin shell integrated through the thickness (its mid-surface part is "

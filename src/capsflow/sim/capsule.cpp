@@ -128,7 +128,10 @@ Capsule make_capsule(const config::CapsuleConfig& c) {
   const auto mode = c.scheme == config::Scheme::loop    ? subdivision::Evaluation::loop
                     : c.scheme == config::Scheme::paper ? subdivision::Evaluation::paper
                                                         : subdivision::Evaluation::modified_loop;
-  cap.stencils = std::make_unique<subdivision::SurfaceStencils>(cap.mesh, mode);
+  const auto rule = c.quadrature == config::QuadratureChoice::three_point ? subdivision::Quadrature::three_point
+                    : c.quadrature == config::QuadratureChoice::six_point ? subdivision::Quadrature::six_point
+                                                                          : subdivision::Quadrature::barycentre;
+  cap.stencils = std::make_unique<subdivision::SurfaceStencils>(cap.mesh, mode, rule);
   cap.reference = stress_free_points(c, cap.mesh, *cap.stencils);
   const int nv = static_cast<int>(cap.mesh.vertices.size());
   const auto& bending_reference =

@@ -23,7 +23,6 @@ void SurfaceSamples::assign(const subdivision::SurfaceStencils& stencils, const 
   const std::size_t n_points = jets.size();
   x.resize(n_points);
   n.resize(n_points);
-  lo = hi = n_points ? jets[0].x : Vec3{};
   double area = 0;
   for (std::size_t p = 0; p < n_points; ++p) {
     const Vec3 m = cross(jets[p].a1, jets[p].a2);  // outward (subdivision/surface_geometry.hpp)
@@ -31,11 +30,18 @@ void SurfaceSamples::assign(const subdivision::SurfaceStencils& stencils, const 
     x[p] = jets[p].x;
     n[p] = m / J;
     area += stencils.weight(static_cast<int>(p)) * J;
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], x[p][d]);
-      hi[d] = std::max(hi[d], x[p][d]);
-    }
   }
+  bin_samples(area);
+}
+
+void SurfaceSamples::bin_samples(double area) {
+  const std::size_t n_points = x.size();
+  lo = hi = n_points ? x[0] : Vec3{};
+  for (const auto& p : x)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], p[d]);
+      hi[d] = std::max(hi[d], p[d]);
+    }
   // Bins of about two sample spacings: a query usually ends after the first ring.
   const double spacing = std::sqrt(area / std::max<std::size_t>(n_points, 1));
   bin = std::max(2.0 * spacing, 1e-12);
@@ -101,9 +107,40 @@ int SurfaceSamples::nearest(const Vec3& p, double reach, double& dist2) const {
 int SurfaceSamples::tangent_gap(const Vec3& p, double range, double reach, double& d) const {
   if (box_distance2(p, lo, hi) > range * range) return -1;
   double d2 = 0;
-  const int q = nearest(p, reach, d2);
-  if (q >= 0) d = dot(p - x[q], n[q]);
-  return q;
+  const int nearest_sample = nearest(p, reach, d2);
+  if (nearest_sample < 0) return -1;
+  // The largest tangent-plane distance over the samples around the nearest one: on a convex
+  // surface the signed distance of p is the largest (p - q) . n_q over all surface points q,
+  // inside and out, and the nearest sample's own plane can be far off where the surface turns
+  // within a sample spacing (the rim of a coarse red cell reported overlaps of cells whose
+  // control meshes were 0.38 a apart). The foot of p lies within the covering radius (about a
+  // sample spacing, half a bin) of a sample, so that sample is within this radius. Where the
+  // surface is concave (a red cell's dimple, radius R) the largest plane overestimates the gap
+  // by up to radius^2 / (2 R).
+  const double radius = std::sqrt(d2) + 0.5 * bin;
+  int best = nearest_sample;
+  d = dot(p - x[best], n[best]);
+  int k0[3], k1[3];
+  for (int a = 0; a < 3; ++a) {
+    k0[a] = std::max(0, static_cast<int>(std::floor((p[a] - radius - lo[a]) / bin)));
+    k1[a] = std::min(nb[a] - 1, static_cast<int>(std::floor((p[a] + radius - lo[a]) / bin)));
+  }
+  for (int ix = k0[0]; ix <= k1[0]; ++ix)
+    for (int iy = k0[1]; iy <= k1[1]; ++iy)
+      for (int iz = k0[2]; iz <= k1[2]; ++iz) {
+        const std::size_t b = (static_cast<std::size_t>(ix) * nb[1] + iy) * nb[2] + iz;
+        for (int e = bin_start[b]; e < bin_start[b + 1]; ++e) {
+          const int q = bin_points[e];
+          const Vec3 r = p - x[q];
+          if (dot(r, r) > radius * radius) continue;
+          const double t = dot(r, n[q]);
+          if (t > d || (t == d && q < best)) {  // ties: lowest index, for determinism
+            d = t;
+            best = q;
+          }
+        }
+      }
+  return best;
 }
 
 double box_distance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b, const Vec3& shift) {

@@ -51,6 +51,8 @@ struct SurfaceSamples {
 
   // Fills from limit-surface jets (positions and a1 x a2) and bins the points.
   void assign(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets);
+  // Box and bins from x as it is (filled by the caller), for samples covering `area` [a^2].
+  void bin_samples(double area);
   // The sample nearest to p within distance `reach` [a]; -1 if none. `dist2`: its squared distance.
   int nearest(const Vec3& p, double reach, double& dist2) const;
   // The signed gap d = (p - q) . n_q of p to the tangent plane of its nearest sample q (< 0:

@@ -109,7 +109,10 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
       f_(grid_),
       mu_(grid_),
       repulsion_(cfg.repulsion, cfg.smallest_spacing(), cfg.domain.size[0], cfg.domain.size[1], cfg.domain.size[2],
-                 ib::support_half_width(ib::Kernel::peskin4) * grid_.hy) {
+                 ib::support_half_width(ib::Kernel::peskin4) * grid_.hy),
+      volume_correction_(cfg.correction.volume),
+      separation_(cfg.correction, cfg.smallest_spacing(), cfg.domain.size[0], cfg.domain.size[1], cfg.domain.size[2],
+                  ib::support_half_width(ib::Kernel::peskin4) * grid_.hy) {
   std::size_t largest = 0;
   for (const auto& c : cfg.capsules) {
     capsules_.push_back(make_capsule(c));
@@ -155,6 +158,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     initial_volume_.push_back(subdivision::integrate(*c.stencils, jets).volume);
     reference_jets_.emplace_back();
     c.stencils->evaluate(c.reference, reference_jets_.back());  // the stress-free state (sim/capsule.hpp)
+    volume_.push_back(initial_volume_.back());
     marker_.push_back(choose_marker(c.x));
     phase_.push_back(marker_angle(c.x[marker_.back()], mean_point(c.x)));
   }
@@ -173,9 +177,11 @@ const fluid::FlowField& Simulation::flow() const { return ns_ ? ns_->flow() : st
 void Simulation::compute_forces() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     capsules_[c].forces->compute(capsules_[c].x, capsules_[c].F);
+    volume_[c] = subdivision::integrate(*capsules_[c].stencils, capsules_[c].forces->jets()).volume;
     check_membrane(c);
   }
   repulsion_.add(capsules_);
+  volume_correction_.prepare(capsules_, volume_, initial_volume_);
 }
 
 void Simulation::spread_forces() {
@@ -208,7 +214,7 @@ void Simulation::check_membrane(std::size_t c) const {
           steps_ + 1, t_, c, i, cap.F[i].x, cap.F[i].y, cap.F[i].z, cap.x[i].x, cap.x[i].y, cap.x[i].z, dt_));
   const double limit = cfg_.time.max_volume_change;
   if (limit <= 0) return;
-  const double change = subdivision::integrate(*cap.stencils, cap.forces->jets()).volume / initial_volume_[c] - 1.0;
+  const double change = volume_[c] / initial_volume_[c] - 1.0;
   if (!(std::abs(change) <= limit))
     throw NumericalError(fmt::format(
         "the run went unstable at step {} (t = {:.6g}): capsule {} changed its volume by {:.3g} % from the initial "
@@ -260,11 +266,9 @@ void Simulation::interpolate_velocities() {
   }
 }
 
-void Simulation::step() {
-  compute_forces();
-  spread_forces();
-  solve_fluid();
-  interpolate_velocities();
+// X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1}) + dX_V, with the check that no marker moved more than
+// half a grid cell by the flow (the volume correction is not counted: it is a few 1e-5 a).
+void Simulation::advance_markers() {
   const double h = std::min({grid_.hx, grid_.hy, grid_.hz});
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     Capsule& cap = capsules_[c];
@@ -278,10 +282,20 @@ void Simulation::step() {
             "(more than half a grid cell, {:.3g} a); reduce time.dt (now {:.3g}; the estimate was {:.3g})",
             steps_ + 1, t_, c, i, moved, 0.5 * h, dt_, estimate_.dt));
       cap.x[i] += dx;
+      if (volume_correction_.enabled()) cap.x[i] += volume_correction_.displacement(c, i);
     }
     std::swap(cap.U, cap.U_prev);
     cap.has_previous_velocity = true;
   }
+}
+
+void Simulation::step() {
+  compute_forces();
+  spread_forces();
+  solve_fluid();
+  interpolate_velocities();
+  advance_markers();
+  separation_.apply(capsules_);
   track_markers();
   t_ = static_cast<double>(++steps_) * dt_;
 }
@@ -308,6 +322,8 @@ std::vector<CapsuleRow> Simulation::capsule_rows() const {
     }
     r.min_angle = min_triangle_angle(c.mesh.faces, c.x);
     if (repulsion_.active() && k < repulsion_.force_on().size()) r.contact_force = repulsion_.force_on()[k];
+    if (k < volume_correction_.cumulative_shift().size()) r.volume_shift = volume_correction_.cumulative_shift()[k];
+    if (k < separation_.cumulative_shift().size()) r.contact_shift = norm(separation_.cumulative_shift()[k]);
     rows.push_back(r);
   }
   return rows;
@@ -346,6 +362,20 @@ void fill(Array& target, const std::vector<double>& a, const std::string& name) 
 
 }  // namespace
 
+// The cumulative displacements of the corrections (capsules.csv volume_shift, contact_shift).
+// Checkpoints written before the corrections existed have none: the records then restart at 0.
+void Simulation::restore_correction_records(const io::Checkpoint& c) {
+  const std::size_t n = capsules_.size();
+  for (const auto& [name, a] : c.arrays) {
+    if (name == "volume_correction_shift" && (a.empty() || a.size() == n)) volume_correction_.set_cumulative_shift(a);
+    if (name == "separation_shift" && (a.empty() || a.size() == 3 * n)) {
+      std::vector<Vec3> v(a.size() / 3);
+      unflatten(a, v, name);
+      separation_.set_cumulative_shift(std::move(v));
+    }
+  }
+}
+
 io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
   io::Checkpoint c;
   c.fingerprint = fingerprint;
@@ -360,6 +390,8 @@ io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
     c.arrays.emplace_back(fmt::format("capsule_{}_has_prev", k), std::vector<double>{cap.has_previous_velocity ? 1.0 : 0.0});
     c.arrays.emplace_back(fmt::format("capsule_{}_phase", k), std::vector<double>{phase_[k]});
   }
+  c.arrays.emplace_back("volume_correction_shift", volume_correction_.cumulative_shift());
+  c.arrays.emplace_back("separation_shift", flatten(separation_.cumulative_shift()));
   const fluid::FlowField& f = flow();
   c.arrays.emplace_back("flow_u_x", copy_of(f.u.x));
   c.arrays.emplace_back("flow_u_y", copy_of(f.u.y));
@@ -392,6 +424,7 @@ void Simulation::restore_state(const io::Checkpoint& c) {
     cap.has_previous_velocity = c.array(fmt::format("capsule_{}_has_prev", k)).at(0) != 0.0;
     phase_[k] = c.array(fmt::format("capsule_{}_phase", k)).at(0);
   }
+  restore_correction_records(c);
   fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
   fill(f.u.x, c.array("flow_u_x"), "flow_u_x");
   fill(f.u.y, c.array("flow_u_y"), "flow_u_y");

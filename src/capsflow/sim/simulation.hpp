@@ -12,7 +12,10 @@
 //   3. fluid: one steady Stokes solve (Re = 0) or one Navier-Stokes step (Re > 0),
 //      with mu by preconditioned GMRES (fluid/viscosity.hpp) when 2b applies;
 //   4. interpolate the velocity at the control points, U^n;
-//   5. X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1})  (Adams-Bashforth 2; Euler on the first step).
+//   5. X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1}) + dX_V  (Adams-Bashforth 2; Euler on the first
+//      step), with dX_V the volume correction computed at X^n (sim/volume_correction.hpp);
+//   6. the separation: membranes closer than correction.min_gap, and control points too close to
+//      a wall's kernel layer, are moved apart (sim/separation.hpp).
 // The control points are the Lagrangian markers (method notes 10). A step
 // that produces a non-finite membrane force or velocity, moves a marker more
 // than half a grid cell, or changes a capsule's volume by more than
@@ -34,6 +37,8 @@
 #include "capsflow/sim/capsule.hpp"
 #include "capsflow/sim/indicator.hpp"
 #include "capsflow/sim/repulsion.hpp"
+#include "capsflow/sim/separation.hpp"
+#include "capsflow/sim/volume_correction.hpp"
 
 namespace capsflow::sim {
 
@@ -73,6 +78,8 @@ struct CapsuleRow {
   double min_angle = 0;      // smallest angle of the control-mesh triangles [rad]
   double max_area_ratio = 0; // largest local area dilation J / Jbar at the quadrature points [1]
   double contact_force = 0;  // total |repulsive force| from other membranes and the walls [mu shear rate a^2]
+  double volume_shift = 0;   // cumulative rms control-point displacement of the volume correction [a]
+  double contact_shift = 0;  // |cumulative centroid displacement| imposed by the separation [a]
 };
 
 class Simulation {
@@ -115,6 +122,7 @@ class Simulation {
   // The viscosity of the last step (mu = 1 everywhere before the first, or at lambda = 1).
   const fluid::ViscosityField& viscosity() const { return mu_; }
   const Repulsion& repulsion() const { return repulsion_; }
+  const Separation& separation() const { return separation_; }
 
  private:
   void compute_forces();
@@ -123,6 +131,8 @@ class Simulation {
   void build_viscosity();
   void solve_fluid();
   void interpolate_velocities();
+  void advance_markers();
+  void restore_correction_records(const io::Checkpoint& c);
   void track_markers();
 
   config::Config cfg_;
@@ -140,6 +150,9 @@ class Simulation {
   ib::Lattice lattice_[3];
   std::vector<Capsule> capsules_;
   Repulsion repulsion_;
+  VolumeCorrection volume_correction_;
+  Separation separation_;
+  std::vector<double> volume_;  // of each capsule's force surface at X^n [a^3]
   std::vector<double> values_, component_;  // scratch, sized once
   std::vector<std::string> marker_names_;   // "capsule c control point", for error messages
   std::vector<std::string> quadrature_names_;  // "capsule c quadrature point" (indicator)

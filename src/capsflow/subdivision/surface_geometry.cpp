@@ -1,5 +1,6 @@
 #include "capsflow/subdivision/surface_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -24,9 +25,7 @@ SurfaceIntegrals integrate(const SurfaceStencils& s, const std::vector<SurfaceJe
   // Positions relative to the mean quadrature point x0: the one-point rule's
   // sum of n dA is not exactly zero, so volume and centroid would otherwise
   // depend on where the capsule is (by ~1e-5 a for a shift of a few a).
-  Vec3 x0;
-  for (int p = 0; p < s.point_count(); ++p) x0 += jets[p].x;
-  x0 = x0 / static_cast<double>(s.point_count());
+  const Vec3 x0 = mean_position(s, jets);
   SurfaceIntegrals r;
   Vec3 first_moment;
   for (int p = 0; p < s.point_count(); ++p) {
@@ -45,18 +44,31 @@ SurfaceIntegrals integrate(const SurfaceStencils& s, const std::vector<SurfaceJe
 
 std::vector<Vec3> volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, int vertex_count) {
   std::vector<Vec3> g(static_cast<std::size_t>(vertex_count));
+  volume_gradient(s, jets, Vec3{}, g);
+  return g;
+}
+
+Vec3 mean_position(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets) {
+  Vec3 x0;
+  for (int p = 0; p < s.point_count(); ++p) x0 += jets[p].x;
+  return x0 / static_cast<double>(s.point_count());
+}
+
+void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, const Vec3& origin,
+                     std::vector<Vec3>& g) {
+  std::fill(g.begin(), g.end(), Vec3{});
   const auto& verts = s.vertices();
   const auto& wts = s.weights();
   for (int p = 0; p < s.point_count(); ++p) {
     const auto& j = jets[p];
-    const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, j.x), t2 = cross(j.x, j.a1);
+    const Vec3 x = j.x - origin;
+    const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, x), t2 = cross(x, j.a1);
     const double w = s.weight(p) / 3.0;
     for (int k = s.begin(p); k < s.end(p); ++k) {
       const double* N = &wts[6 * static_cast<std::size_t>(k)];
       g[verts[k]] += w * (N[0] * m + N[1] * t1 + N[2] * t2);
     }
   }
-  return g;
 }
 
 namespace {

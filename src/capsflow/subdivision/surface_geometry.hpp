@@ -36,6 +36,14 @@ SurfaceIntegrals integrate(const SurfaceStencils& stencils, const std::vector<Su
 // Not exactly translation invariant (the discrete volume is not); for
 // diagnostics and static pressure balances.
 std::vector<Vec3> volume_gradient(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets, int vertex_count);
+// The same into `g` (sized to the vertex count; no allocation) with the positions taken relative
+// to `origin`: relative to mean_position() it is the gradient of integrate().volume up to the
+// term from moving that mean point, which the one-point rule's sum of n dA (~1e-5 of the area)
+// makes negligible.
+void volume_gradient(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets, const Vec3& origin,
+                     std::vector<Vec3>& g);
+// The mean of the quadrature-point positions [a] (the origin of integrate()).
+Vec3 mean_position(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets);
 
 // Limit positions and outward normals at the control vertices of the surface
 // of the given mode. From the limit masks (method notes 3.3) where they are

@@ -1,0 +1,32 @@
+#include "capsflow/sim/volume_correction.hpp"
+
+#include <cmath>
+
+#include "capsflow/subdivision/surface_geometry.hpp"
+
+namespace capsflow::sim {
+
+void VolumeCorrection::prepare(const std::vector<Capsule>& capsules, const std::vector<double>& volume,
+                               const std::vector<double>& initial) {
+  const int n = static_cast<int>(capsules.size());
+  if (!enabled_ || n == 0) return;
+  if (static_cast<int>(dx_.size()) != n) {  // first call: size once
+    dx_.resize(n);
+    for (int c = 0; c < n; ++c) dx_[c].resize(capsules[c].x.size());
+    if (static_cast<int>(shift_.size()) != n) shift_.assign(n, 0.0);
+  }
+#pragma omp parallel for schedule(dynamic)
+  for (int c = 0; c < n; ++c) {
+    const Capsule& cap = capsules[c];
+    const auto& jets = cap.forces->jets();
+    std::vector<Vec3>& g = dx_[c];
+    subdivision::volume_gradient(*cap.stencils, jets, subdivision::mean_position(*cap.stencils, jets), g);
+    double g2 = 0;
+    for (const auto& gi : g) g2 += dot(gi, gi);
+    const double delta = g2 > 0 ? (initial[c] - volume[c]) / g2 : 0.0;
+    for (auto& gi : g) gi = delta * gi;
+    shift_[c] += std::abs(delta) * std::sqrt(g2 / static_cast<double>(g.size()));
+  }
+}
+
+}  // namespace capsflow::sim
