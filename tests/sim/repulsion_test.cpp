@@ -5,7 +5,9 @@
 // total push that is not the integral of the traction law over the contact
 // patch (wrong areas, wrong gap, a missing factor), a pair whose two pushes do
 // not balance, a missed periodic image, and results that depend on the thread
-// count beyond round-off.
+// count beyond round-off. The wall push per control point against the law at
+// wall_range != range (mutation tried by hand: push_from_walls evaluating the
+// law at range instead of wall_range fails WallPushIsTheLawAtWallRangeTimesTheControlPointArea).
 #include "capsflow/sim/repulsion.hpp"
 
 #include <gtest/gtest.h>
@@ -159,6 +161,52 @@ TEST(Repulsion, WallPushesInwardOnlyWithinItsRange) {
   std::vector<sim::Capsule> low;
   low.push_back(sphere_at({0, -2.4, 0}));
   EXPECT_NEAR(total(pushes(rep, low)[0]).y, -f.y, 1e-9 * std::abs(f.y));
+}
+
+TEST(Repulsion, WallPushIsTheLawAtWallRangeTimesTheControlPointArea) {
+  // wall_range (0.4) != range (0.1): each control point's push is A_p P(d; wall_range), d its distance
+  // to the layer edge, A_p a third of its control triangles; the total is the integral of the law over
+  // the sphere.
+  const double layer = 0.5, strength = 10, range = 0.1, wall_range = 0.4, yc = 2.45;
+  std::vector<sim::Capsule> caps;
+  caps.push_back(sphere_at({0.3, yc, -0.2}));
+  config::RepulsionConfig cfg = law(strength, range);
+  cfg.wall_range = wall_range;
+  sim::Repulsion rep(cfg, 0.25, Lx, Ly, Lz, layer);
+  ASSERT_EQ(rep.wall_range(), wall_range);
+  const auto added = pushes(rep, caps);
+  const auto& x = caps[0].x;
+  std::vector<double> area(x.size(), 0.0);
+  for (const auto& f : caps[0].mesh.faces)
+    for (int k = 0; k < 3; ++k) area[f[k]] += norm(cross(x[f[1]] - x[f[0]], x[f[2]] - x[f[0]])) / 6;
+  const double edge = Ly / 2 - layer;
+  int pushed = 0, beyond_range = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double d = edge - x[i].y, expected = area[i] * strength * (d < wall_range ? std::pow(1 - d / wall_range, 2) : 0.0);
+    EXPECT_NEAR(added[0][i].y, -expected, 1e-12 * strength) << "control point " << i << " at gap " << d;
+    EXPECT_EQ(added[0][i].x, 0.0);
+    EXPECT_EQ(added[0][i].z, 0.0);
+    if (expected > 0) ++pushed;
+    if (d > range && d < wall_range) ++beyond_range;
+    sum += expected;
+  }
+  EXPECT_EQ(rep.pushed_points(), pushed);
+  EXPECT_GT(beyond_range, 10);  // points that a wall law at `range` would miss
+  // The surface integral, sphere y = yc + cos t: 2 pi int P(edge - yc - cos t) sin t dt. The control
+  // points lie slightly outside the limit surface (smaller gaps) on a control net of a little less
+  // area than the sphere; the two nearly cancel (0.5 % low measured, 3 % allowed).
+  double exact = 0;
+  const int n = 100000;
+  for (int k = 0; k < n; ++k) {
+    const double t = (k + 0.5) * std::numbers::pi / n;
+    exact += sim::repulsion_traction(strength, wall_range, edge - yc - std::cos(t)) * 2 * std::numbers::pi *
+             std::sin(t) * std::numbers::pi / n;
+  }
+  const double total_push = -total(added[0]).y;
+  std::printf("wall push %.5f, sum of A_p P %.5f, surface integral %.5f (%d points)\n", total_push, sum, exact, pushed);
+  EXPECT_NEAR(total_push, exact, 0.03 * exact);
+  EXPECT_NEAR(rep.force_on()[0], total_push, 1e-12 * total_push);
 }
 
 TEST(Repulsion, ThreadCountChangesNothing) {
