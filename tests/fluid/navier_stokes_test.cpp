@@ -1,5 +1,5 @@
 // Catches: a time scheme that is not second order (manufactured solution with advection, forcing in
-// all components, refined in h and dt together and in dt alone), wrong base-shear advection terms or
+// all components, refined in h and dt together and in dt alone; velocity and pressure), wrong base-shear advection terms or
 // wall handling (pure shear must stay exact; the impulsively started walls must follow the series
 // solution; a single decaying Fourier mode its exact decay), a steady state that is not the
 // Poiseuille profile, a variable-viscosity step that disagrees with the constant one for mu = 1
@@ -191,6 +191,12 @@ TEST(NavierStokes, ManufacturedSolutionConvergesAtSecondOrderInSpaceAndTime) {
       std::printf("NS MMS %dx%dx%d dt=%.3f: |e_u| %.3e (order %.2f) |e_p| %.3e (order %.2f) max|div| %.1e\n", g.nx,
                   g.ny, g.nz, dt, eu, ou, ep, op, div);
       EXPECT_GE(ou, 1.8);
+      // The pressure at t^{n+1/2}: orders 1.92 and 1.96 measured (docs/fluid.md), 1.85 required.
+      // Mutation tried by hand: the mean-mode pressure integrated with the face force below instead
+      // of its own (StokesSolver::solve_mean_mode, half a cell off) gives 1.82 and 1.78 and fails
+      // here only (the velocity is unaffected). Comparing with the exact p at t^{n+1} instead of
+      // t^{n+1/2} is not seen (1.91, 1.89: the spatial error dominates at these steps).
+      EXPECT_GE(op, 1.85);
     }
     EXPECT_LT(div, 1e-11);
     eu_prev = eu;
