@@ -2,7 +2,11 @@
 // right-hand side (I = -1 inside), a wrong free constant (I != 0 outside), a Poisson solver that
 // does not invert the divergence of the spread normals (volume off), a y-lattice offset (the
 // biconcave cell, flat in y, would lose volume), a wrong mean-mode integration, and capsules whose
-// indicators do not add in the viscosity.
+// indicators do not add in the viscosity. The sphere's volume to round-off as claimed (1e-12), and
+// its position: an off-centre sphere's centroid and I away from the surface against the exact
+// shape. Mutation tried by hand: all x lattices of the face grids shifted by h/2
+// (sim/face_lattices.cpp; the indicator moves by h/2 in x, its volume unchanged) passes every
+// other test here and fails OffCentreSphereSitsWhereTheShapeIs (centroid off by 0.125).
 #include "capsflow/sim/indicator.hpp"
 
 #include <gtest/gtest.h>
@@ -36,10 +40,16 @@ struct Measured {
   double volume_error;   // sum I h^3 / limit-surface volume - 1
   double centre;         // I at the cell nearest the capsule centre
   double far_outside;    // max |I| beyond 2h outside the bounding sphere
+  double far_inside;     // max |I - 1| more than 2h inside the inscribed sphere (when given)
+  Vec3 centroid;         // sum x I / sum I
   double min, max;       // over- and undershoot of the raw field
 };
 
-Measured measure(int n, const std::vector<std::string>& capsule, double radius) {
+// The indicator of the capsule described by `capsule` (centred at c), measured against the exact
+// shape: `radius` bounds it, `inner` (0: none) is inscribed.
+Measured measure(int n, std::vector<std::string> capsule, double radius, Vec3 c = {}, double inner = 0) {
+  capsule.push_back("capsule[0].center=[" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
+                    std::to_string(c.z) + "]");
   const auto cfg = box_case(n, capsule);
   const sim::Capsule cap = sim::make_capsule(cfg.capsules[0]);
   const fluid::Grid g(n, n, n, 8.0, 8.0, 8.0);
@@ -49,22 +59,25 @@ Measured measure(int n, const std::vector<std::string>& capsule, double radius) 
   std::vector<subdivision::SurfaceJet> jets;
   cap.stencils->evaluate(cap.x, jets);
   const double volume = subdivision::integrate(*cap.stencils, jets).volume;
-  Measured m{0, 0, 0, 1e300, -1e300};
+  Measured m{0, 0, 0, 0, {}, 1e300, -1e300};
   double sum = 0, best = 1e300;
+  Vec3 moment;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
         const double v = I[g.index(j, i, k)];
-        const double x = g.x(fluid::Location::centre, i), y = g.y(fluid::Location::centre, j),
-                     z = g.z(fluid::Location::centre, k);
-        const double r = std::sqrt(x * x + y * y + z * z);
+        const Vec3 x{g.x(fluid::Location::centre, i), g.y(fluid::Location::centre, j), g.z(fluid::Location::centre, k)};
+        const double r = norm(x - c);
         sum += v;
+        moment += v * x;
         m.min = std::min(m.min, v);
         m.max = std::max(m.max, v);
         if (r < best) { best = r; m.centre = v; }
         if (r > radius + 2 * g.hx) m.far_outside = std::max(m.far_outside, std::abs(v));
+        if (r < inner - 2 * g.hx) m.far_inside = std::max(m.far_inside, std::abs(v - 1));
       }
   m.volume_error = sum * g.hx * g.hy * g.hz / volume - 1;
+  m.centroid = (1.0 / sum) * moment;
   return m;
 }
 
@@ -111,14 +124,35 @@ TEST(Indicator, SphereAndBiconcaveCellAtTwoGridSizes) {
     // reproducing linear functions), biconcave 5.8e-5 at both sizes (-2.3e-4 with its axis along z) (falls with the surface mesh,
     // so the surface quadrature, not the grid); I(centre) within 1e-3 of 1;
     // |I| < 3.2e-3 beyond 2h; the raw I stays within [-0.003, 1.003].
-    EXPECT_LT(std::abs(s.volume_error), 1e-3);
-    EXPECT_LT(std::abs(c.volume_error), 1e-3);
+    // The sphere's volume to round-off (1e-12 allows 100 x the measured); the biconcave cell's to
+    // its surface quadrature (5.8e-5 measured, 1e-4 allowed).
+    EXPECT_LT(std::abs(s.volume_error), 1e-12);
+    EXPECT_LT(std::abs(c.volume_error), 1e-4);
     EXPECT_NEAR(s.centre, 1.0, 5e-3);
     EXPECT_LT(s.far_outside, 1e-2);
     EXPECT_LT(c.far_outside, 1e-2);
     EXPECT_GT(s.min, -1e-2);
     EXPECT_LT(s.max, 1.01);
   }
+}
+
+TEST(Indicator, OffCentreSphereSitsWhereTheShapeIs) {
+  // Catches position errors the volume cannot see (the sum of I is the same for a shifted or a
+  // distorted I): a wrong lattice offset or axis in the spreading of G. A unit sphere off the grid
+  // nodes in all three directions at 32^3 (h = a/4): its centroid, I more than 2h inside and
+  // outside the surface, and I at the cell nearest its centre.
+  const Vec3 c{0.37, -0.29, 0.61};
+  const Measured s = measure(32, {"capsule[0].level=3"}, 1.0, c, 1.0);
+  std::printf("off-centre sphere: centroid (%.2e, %.2e, %.2e) from the centre, max |I - 1| inside %.2e, max |I| outside %.2e, "
+              "I(centre) = %.5f, volume error %.2e\n",
+              s.centroid.x - c.x, s.centroid.y - c.y, s.centroid.z - c.z, s.far_inside, s.far_outside, s.centre, s.volume_error);
+  // Measured: centroid 7e-5 from the centre, |I - 1| < 1.5e-3 inside, |I| < 4.1e-3 outside. A shift
+  // by a quarter cell (h/4 = 0.06) is 100 x the centroid tolerance.
+  EXPECT_LT(norm(s.centroid - c), 6e-4);
+  EXPECT_LT(s.far_inside, 5e-3);
+  EXPECT_LT(s.far_outside, 5e-3);
+  EXPECT_NEAR(s.centre, 1.0, 5e-3);
+  EXPECT_LT(std::abs(s.volume_error), 1e-12);
 }
 
 TEST(Indicator, TwoCapsulesAddInTheViscosity) {
