@@ -4,7 +4,13 @@
 // a change of D after a fixed time; for viscosity ratio lambda != 1 (the
 // indicator-field coupling): a lambda that has no effect or the wrong effect
 // on D and theta, volume drift with variable viscosity, a time-step estimate
-// that ignores lambda < 1, and Krylov counts that are not reported.
+// that ignores lambda < 1, and Krylov counts that are not reported. Against an independent
+// reference: steady D at small G against small-deformation theory with the grid excess stated.
+// Mutations tried by hand: the membrane shear modulus 10 % low (membrane/model.hpp, 1/(3.3 G))
+// fails SmallDeformationAgreesWithTheoryPlusTheKnownGridExcess (D +7.6 %); a weaker lambda effect,
+// the viscosity built from I^2 instead of I (sim/simulation.cpp, mu still 1 outside and lambda
+// inside, so the sign, finiteness and range checks pass) fails AMoreViscousCapsuleDeformsLessAndTiltsLess
+// (D = 0.1797 at lambda = 5) and ALessViscousCapsuleDeformsFaster (D = 0.1434 at lambda = 0.2).
 #include "capsflow/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -91,6 +97,33 @@ TEST(Simulation, RegressionGuardOnD) {
   EXPECT_NEAR(D, 0.2969, 1e-3);
 }
 
+TEST(Simulation, SmallDeformationAgreesWithTheoryPlusTheKnownGridExcess) {
+  // Independent reference: Barthes-Biesel & Rallison's small-deformation theory, steady
+  // D = (25/4) G for a neo-Hookean capsule at lambda = 1 without bending (unbounded flow). The
+  // immersed boundary's effective radius exceeds a by a fraction of h, so D is above theory by about
+  // 0.7 h relative (docs/validation.md: +11.8 % at h = 0.156 a, +6.6 % at 0.104 a, from 64^3 and 96^3
+  // in the 10 a box): expected (25/4) G (1 + 0.7 h). Cheap set-up: G = 0.025, box 6 a (walls at
+  // +-3 a), 24^3 (h = a/4), 1280 elements, to shear-rate time 4 (214 steps, about 1.5 s).
+  // Measured: D(4) = 0.18302 against 0.18359 expected (-0.3 %), D(3) = 0.18241; by hand also
+  // 32^3 (h = 0.1875): excess 14.0 %, and an 8 a box at 32^3: 14.2 % (the walls add little).
+  // 5 % allowed: a membrane modulus 10 % off (D about proportional to Ca) fails.
+  const double G = 0.025, h = 0.25;
+  const auto cfg = config::build(config::builtin_default(
+      {"domain.size=[6.0, 6.0, 6.0]", "grid.cells=[24, 24, 24]", "capsule[0].level=3", "capsule[0].G=0.025",
+       "capsule[0].bending=0.0", "time.t_end=4.0"}));
+  sim::Simulation s(cfg, 2);
+  double D3 = 0;
+  while (s.steps() < s.total_steps()) {
+    s.step();
+    if (std::abs(s.time() - 3.0) < 0.5 * s.dt()) D3 = s.capsule_rows()[0].shape.D;
+  }
+  const double D = s.capsule_rows()[0].shape.D, expected = 25.0 / 4 * G * (1 + 0.7 * h);
+  std::printf("G = %.3f, h = %.2f: D(3) = %.5f, D(4) = %.5f; theory %.5f, with the grid excess %.5f (D / theory = %.4f)\n",
+              G, h, D3, D, 25.0 / 4 * G, expected, D / (25.0 / 4 * G));
+  EXPECT_LT(std::abs(D - D3), 2e-3);  // steady (6e-4 per unit time measured)
+  EXPECT_NEAR(D, expected, 0.05 * expected);
+}
+
 TEST(Simulation, ReproducibleBitForBit) {
   const auto a = run(small_case({"time.t_end=0.25"}));
   const auto b = run(small_case({"time.t_end=0.25"}));
@@ -138,6 +171,13 @@ TEST(Simulation, AMoreViscousCapsuleDeformsLessAndTiltsLess) {
               r1.D, r1.theta, r5.D, r5.theta, drift, five.max_krylov_iterations(), five.mean_krylov_iterations());
   EXPECT_LT(r5.D, r1.D);
   EXPECT_LT(r5.theta, r1.theta);
+  // The documented values (docs/coupling.md: lambda = 1: D = 0.29674, theta = 0.58520; lambda = 5:
+  // D = 0.17232, theta = 0.56856), to 2e-3: 1.6 % of the lambda effect on D (0.124) and 12 % of that
+  // on theta (0.017), so a lambda effect a few per cent too strong or too weak fails.
+  EXPECT_NEAR(r1.D, 0.29674, 2e-3);
+  EXPECT_NEAR(r1.theta, 0.58520, 2e-3);
+  EXPECT_NEAR(r5.D, 0.17232, 2e-3);
+  EXPECT_NEAR(r5.theta, 0.56856, 2e-3);
   EXPECT_LT(drift, 1e-3);
   EXPECT_TRUE(five.variable_viscosity());
   EXPECT_GT(five.last_krylov_iterations(), 0);
@@ -149,13 +189,17 @@ TEST(Simulation, AMoreViscousCapsuleDeformsLessAndTiltsLess) {
   EXPECT_EQ(one.max_krylov_iterations(), 0);
 }
 
-TEST(Simulation, ALessViscousCapsuleRuns) {
+TEST(Simulation, ALessViscousCapsuleDeformsFaster) {
   sim::Simulation s(small_case({"capsule[0].viscosity_ratio=0.2", "time.t_end=0.25"}), 2);
   while (s.steps() < s.total_steps()) s.step();
   const auto r = s.capsule_rows()[0].shape;
-  std::printf("lambda = 0.2, t = 0.25: D = %.5f, %ld steps, GMRES iterations max %d mean %.2f\n", r.D, s.steps(),
-              s.max_krylov_iterations(), s.mean_krylov_iterations());
-  EXPECT_TRUE(std::isfinite(r.D));
+  const auto r1 = run(small_case({"time.t_end=0.25"})).capsule_rows()[0].shape;
+  std::printf("t = 0.25: lambda = 0.2: D = %.5f, lambda = 1: D = %.5f; %ld steps, GMRES iterations max %d mean %.2f\n",
+              r.D, r1.D, s.steps(), s.max_krylov_iterations(), s.mean_krylov_iterations());
+  // The inside resists the initial straining less. Measured (documented in docs/coupling.md):
+  // D = 0.14796 at lambda = 0.2; to 1e-3.
+  EXPECT_GT(r.D, r1.D);
+  EXPECT_NEAR(r.D, 0.14796, 1e-3);
   EXPECT_LT(std::abs(r.volume / s.initial_volumes()[0] - 1), 1e-3);
   EXPECT_NEAR(s.viscosity().min(), 0.2, 1e-9);
 }
