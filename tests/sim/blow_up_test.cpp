@@ -2,10 +2,12 @@
 // that reaches the fluid (NaN everywhere a step later) instead of an error
 // naming capsule, vertex, step and time; a capsule whose volume runs away
 // without the run stopping; a volume check that cannot be switched off or that
-// fires on a healthy run.
+// fires on a healthy run (which must reach t_end with finite forces and its
+// volume kept).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "capsflow/config/loader.hpp"
@@ -76,7 +78,15 @@ TEST(BlowUp, VolumeChangeAboveTheLimitStopsTheRun) {
 }
 
 TEST(BlowUp, HealthyRunPassesTheChecks) {
+  // The run reaches t_end with finite forces and a volume change far below the 5 % limit, so
+  // neither check had cause to fire.
   sim::Simulation s(tiny(), 1);
-  while (s.steps() < s.total_steps()) s.step();
-  SUCCEED();
+  EXPECT_NO_THROW(while (s.steps() < s.total_steps()) s.step());
+  EXPECT_EQ(s.steps(), s.total_steps());
+  EXPECT_NEAR(s.time(), 0.5, 1e-12);
+  const double change = s.capsule_rows()[0].shape.volume / s.initial_volumes()[0] - 1;
+  std::printf("healthy run: %ld steps, volume change %.2e, D = %.4f\n", s.steps(), change, s.capsule_rows()[0].shape.D);
+  EXPECT_LT(std::abs(change), 5e-3);
+  EXPECT_TRUE(std::isfinite(s.capsule_rows()[0].shape.D));
+  for (const Vec3& f : s.capsules()[0].F) EXPECT_TRUE(std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z));
 }

@@ -2,13 +2,19 @@
 // not those of the state (an undeformed capsule must show J = 1 and zero
 // tension; an inflated one the law's equibiaxial tension), and refined limit
 // surfaces (output.membranes_refine) that are not on the capsule's surface or
-// have the wrong size or curvature.
+// have the wrong size or curvature. Mutations tried by hand in
+// sim/membrane_output.cpp, the refined mean curvature written 10 % low (fails
+// the median and mean, and only just the count of points beyond 0.15) and
+// 5 % low (passes the pointwise checks, fails the median 0.054 and mean 0.956).
 #include "capsflow/sim/membrane_output.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "capsflow/config/loader.hpp"
 #include "capsflow/io/hdf5_file.hpp"
@@ -54,12 +60,23 @@ TEST(MembraneOutput, ElementFieldsAndRefinedSurfaces) {
   const auto H = io::read_h5_dataset(f0, "/capsule_0_refined/mean_curvature");
   ASSERT_EQ(H.values.size() * 3, pts.values.size());
   int off = 0;
+  std::vector<double> deviation;  // |H r - 1|
+  double mean = 0;
   for (std::size_t i = 0; i < H.values.size(); ++i) {
     const double r = std::hypot(pts.values[3 * i], pts.values[3 * i + 1], pts.values[3 * i + 2]);
     EXPECT_NEAR(r, 0.978, 0.006) << i;
     EXPECT_NEAR(H.values[i] * r, 1.0, 0.3) << i;
     if (std::abs(H.values[i] * r - 1.0) > 0.15) ++off;
+    deviation.push_back(std::abs(H.values[i] * r - 1.0));
+    mean += H.values[i] * r / static_cast<double>(H.values.size());
   }
   EXPECT_LE(off, 12);
+  // Away from the extraordinary vertices and their rings (0.24 and 0.12 off, about 130 of the 2562
+  // points) H r is 1 to about 1.5 %: measured median |H r - 1| 0.0155, mean H r 1.0061. A curvature
+  // 10 % off either way moves both by about 0.1 and fails here, 5 % by 0.04-0.05.
+  std::nth_element(deviation.begin(), deviation.begin() + deviation.size() / 2, deviation.end());
+  std::printf("refined surface: median |H r - 1| %.4f, mean H r %.4f\n", deviation[deviation.size() / 2], mean);
+  EXPECT_LT(deviation[deviation.size() / 2], 0.03);
+  EXPECT_NEAR(mean, 1.0, 0.02);
   fs::remove_all(dir);
 }
