@@ -53,6 +53,7 @@ capsflow_test(test_simulation LABEL unit SOURCES sim/simulation_test.cpp LIBS ca
 capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow_sim)
 capsflow_test(test_rbc LABEL unit SOURCES sim/rbc_test.cpp LIBS capsflow_sim)
 capsflow_test(test_rbc_motion LABEL slow SOURCES sim/rbc_motion_test.cpp LIBS capsflow_sim)
+capsflow_test(test_rbc_regime LABEL unit SOURCES sim/rbc_regime_test.cpp LIBS capsflow_sim)
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
 capsflow_test(test_checkpoint LABEL unit SOURCES io/checkpoint_test.cpp LIBS capsflow_io)
 capsflow_test(test_indicator LABEL unit SOURCES sim/indicator_test.cpp LIBS capsflow_sim)
