@@ -2,7 +2,10 @@
 // fields for constant mu; must give the exact piecewise-linear layered shear flow), a GMRES that
 // does not converge or converges to the wrong answer (manufactured solution with smooth mu(x,y,z)
 // converging at second order, for lambda = 0.1, 2, 10), a missing base-shear term (layered flow),
-// wrong edge averaging of the indicator, and a non-converged solve that does not throw.
+// wrong edge averaging of the indicator, and a non-converged solve that does not throw. At
+// lambda = 0.1 and 10 the order (>= 1.8) and the error (< 0.035, measured <= 0.028) on the finer of
+// two grids (mutation tried by hand: the x-z edge viscosity taken one cell off in z in
+// viscous_stress_divergence gives orders 0.10 / 0.54 / 0.11 and fails it).
 #include "capsflow/fluid/viscosity.hpp"
 
 #include <gtest/gtest.h>
@@ -139,20 +142,30 @@ TEST(VariableViscositySolver, ManufacturedSolutionWithSmoothViscosityConvergesAt
 
 TEST(VariableViscositySolver, ConvergesForViscosityRatiosFromATenthToTen) {
   const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
-  const Grid g(24, 32, 20, ms.lx, ms.ly, ms.lz);
   for (double lambda : {0.1, 2.0, 10.0}) {
-    const SmoothViscosity sv{ms.lx, ms.ly, ms.lz, lambda};
-    const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
-    VariableViscositySolver vs(g, 0.0, 1.0, preconditioner_viscosity(mu.min(), mu.max()), {1e-10, 200, 30}, 2,
-                               Planning::estimate);
-    FlowField out(g);
-    const auto rep = vs.solve(mu, variable_force(ms, sv, g), out);
-    const double err = test::velocity_error(out.u, ms.exact(g, 0.0).u);
-    std::printf("smooth mu lambda=%g on %dx%dx%d: %d GMRES iterations, residual %.1e, |e_u| %.3e\n", lambda, g.nx, g.ny,
-                g.nz, rep.iterations, rep.residual, err);
-    EXPECT_LE(rep.residual, 1e-10);
-    EXPECT_LT(err, 0.05);  // discretisation error only (Stokes with mu = 1 on this grid: 2.2e-2)
-    EXPECT_LT(max_abs_divergence(g, out.u), 1e-11);
+    double prev = 0;
+    for (int r : {1, 2}) {
+      const Grid g(12 * r, 16 * r, 10 * r, ms.lx, ms.ly, ms.lz);
+      const SmoothViscosity sv{ms.lx, ms.ly, ms.lz, lambda};
+      const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
+      VariableViscositySolver vs(g, 0.0, 1.0, preconditioner_viscosity(mu.min(), mu.max()), {1e-10, 200, 30}, 2,
+                                 Planning::estimate);
+      FlowField out(g);
+      const auto rep = vs.solve(mu, variable_force(ms, sv, g), out);
+      const double err = test::velocity_error(out.u, ms.exact(g, 0.0).u);
+      std::printf("smooth mu lambda=%g on %dx%dx%d: %d GMRES iterations, residual %.1e, |e_u| %.3e (order %.2f)\n", lambda,
+                  g.nx, g.ny, g.nz, rep.iterations, rep.residual, err, prev > 0 ? std::log2(prev / err) : 0.0);
+      EXPECT_LE(rep.residual, 1e-10);
+      EXPECT_LT(max_abs_divergence(g, out.u), 1e-11);
+      if (r == 2) {
+        // Second order at every contrast (measured 1.99, 1.98, 2.00 for lambda = 0.1, 2, 10), and the
+        // error of the mu = 1-like discretisation (2.4e-2 to 2.8e-2 measured; Stokes with mu = 1:
+        // 2.2e-2): an operator that mishandles the contrast converges slower or to a larger error.
+        EXPECT_GE(std::log2(prev / err), 1.8) << "lambda = " << lambda;
+        EXPECT_LT(err, 0.035) << "lambda = " << lambda;
+      }
+      prev = err;
+    }
   }
 }
 
