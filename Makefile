@@ -2,7 +2,7 @@
 #   make demo           install deps, build (Release), run the built-in default case and plot it
 #   make test           install deps, build (Release), run every test except label `slow`
 #   make test-all       ... including `slow`
-#   make test-sanitize  unit tests under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make test-sanitize  unit, restart and kill tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make docs           regenerate docs/config-reference.md from the schema
 #   make bench          build and run the benchmarks (results: build/release/bench/*.json)
 #   make validate       the validation runs against the literature (docs/validation.md; ~30-60 min on 2 cores)

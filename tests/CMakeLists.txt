@@ -63,6 +63,9 @@ capsflow_test(test_blow_up LABEL unit SOURCES sim/blow_up_test.cpp LIBS capsflow
 capsflow_test(test_element_strain LABEL unit SOURCES membrane/element_strain_test.cpp LIBS capsflow_membrane)
 capsflow_test(test_stop_and_kill LABEL integration SOURCES apps/stop_and_kill_test.cpp LIBS capsflow_io)
 add_dependencies(test_stop_and_kill capsflow)
+# The restart and kill tests also carry the label `restart` (for the sanitizer preset); after the
+# discovered tests of test_cli and test_stop_and_kill, which must come first.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/restart_labels.cmake)
 add_subdirectory(tools)
 capsflow_test(test_membrane_output LABEL unit SOURCES sim/membrane_output_test.cpp LIBS capsflow_sim)
 
