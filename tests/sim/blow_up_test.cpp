@@ -87,6 +87,6 @@ TEST(BlowUp, HealthyRunPassesTheChecks) {
   const double change = s.capsule_rows()[0].shape.volume / s.initial_volumes()[0] - 1;
   std::printf("healthy run: %ld steps, volume change %.2e, D = %.4f\n", s.steps(), change, s.capsule_rows()[0].shape.D);
   EXPECT_LT(std::abs(change), 5e-3);
-  EXPECT_TRUE(std::isfinite(s.capsule_rows()[0].shape.D));
+  EXPECT_GT(s.capsule_rows()[0].shape.D, 0.1);  // it was sheared (0.198 measured), not left standing
   for (const Vec3& f : s.capsules()[0].F) EXPECT_TRUE(std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z));
 }

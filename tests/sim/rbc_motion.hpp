@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "capsflow/config/loader.hpp"
 #include "capsflow/sim/simulation.hpp"
 
@@ -79,8 +81,7 @@ inline void expect_swinging(const Series& s, double settle) {
 // Runs the cell at (G, lambda) to t = 10 and expects the regime (swinging: settled after t = 3).
 inline void expect_regime(double G, double lambda, bool tumbling) {
   const Series s = run_cell(G, lambda, 10.0);
-  const std::string name = std::string(tumbling ? "tumbling" : "swinging") + " (G = " + std::to_string(G) +
-                           ", lambda = " + std::to_string(lambda) + ")";
+  const std::string name = fmt::format("{} (G = {}, lambda = {})", tumbling ? "tumbling" : "swinging", G, lambda);
   print(name.c_str(), s);
   if (tumbling) expect_tumbling(s);
   else expect_swinging(s, 3.0);
