@@ -53,6 +53,7 @@ capsflow_test(test_simulation LABEL unit SOURCES sim/simulation_test.cpp LIBS ca
 capsflow_test(test_capsule LABEL unit SOURCES sim/capsule_test.cpp LIBS capsflow_sim)
 capsflow_test(test_rbc LABEL unit SOURCES sim/rbc_test.cpp LIBS capsflow_sim)
 capsflow_test(test_rbc_motion LABEL slow SOURCES sim/rbc_motion_test.cpp LIBS capsflow_sim)
+capsflow_test(test_rbc_regime LABEL unit SOURCES sim/rbc_regime_test.cpp LIBS capsflow_sim)
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
 capsflow_test(test_checkpoint LABEL unit SOURCES io/checkpoint_test.cpp LIBS capsflow_io)
 capsflow_test(test_indicator LABEL unit SOURCES sim/indicator_test.cpp LIBS capsflow_sim)
@@ -62,6 +63,9 @@ capsflow_test(test_blow_up LABEL unit SOURCES sim/blow_up_test.cpp LIBS capsflow
 capsflow_test(test_element_strain LABEL unit SOURCES membrane/element_strain_test.cpp LIBS capsflow_membrane)
 capsflow_test(test_stop_and_kill LABEL integration SOURCES apps/stop_and_kill_test.cpp LIBS capsflow_io)
 add_dependencies(test_stop_and_kill capsflow)
+# The restart and kill tests also carry the label `restart` (for the sanitizer preset); after the
+# discovered tests of test_cli and test_stop_and_kill, which must come first.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/restart_labels.cmake)
 add_subdirectory(tools)
 capsflow_test(test_membrane_output LABEL unit SOURCES sim/membrane_output_test.cpp LIBS capsflow_sim)
 
