@@ -96,3 +96,42 @@ TEST(SuspensionRun, VolumesHoldAndAResumeIsBitwiseTheSame) {
   EXPECT_NE(read(dir / "whole" / "analysis" / "diffusion.json").find("\"D_zz\""), std::string::npos);
   fs::remove_all(dir);
 }
+
+// The dilute suspension (examples/suspension_small.toml, 6 cells, h = a/4) past shear-rate time
+// 33.75, where it stopped on the 5 % volume guard before the volume correction (the cells lost
+// 0.8-4.6 % by 20). Catches: a volume correction that does not hold each cell to 0.1 %, or that
+// is off by default; and the run failing without it (else this test would prove nothing).
+TEST(SuspensionRun, DiluteCellsKeepTheirVolumes) {
+  const fs::path dir = fs::temp_directory_path() / ("capsflow_dilute_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::string example = (fs::path(CAPSFLOW_SOURCE_DIR) / "examples" / "suspension_small.toml").string();
+  const std::string common = " --threads 1 --no-plots --set time.t_end=40 --set output.every=64";
+  std::string out;
+  ASSERT_EQ(capsflow("run " + example + common + " --out " + (dir / "on").string(), &out), 0) << out;
+  for (const auto& [capsule, first_last] : volumes(read(dir / "on" / "capsules.csv")))
+    EXPECT_LT(std::abs(first_last.second / first_last.first - 1), 1e-3) << "capsule " << capsule;
+  EXPECT_EQ(capsflow("run " + example + common + " --set correction.volume=false --out " + (dir / "off").string(), &out), 4)
+      << out;
+  EXPECT_NE(out.find("changed its volume"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+// The dense stress case (examples/suspension_stress.toml: 18 red cells at 29.5 % in an 8 x 4 x 8
+// box) past shear-rate time 7.34, where the contact check with the nearest sample's tangent plane
+// as the gap reported an overlap of two cells whose control meshes were 0.38 a apart and stopped
+// the run. Catches: a gap measure that the rim of a coarse cell fools again, a separation or
+// volume correction that breaks a dense run.
+TEST(SuspensionRun, DenseStressCasePassesItsOldFalseOverlap) {
+  const fs::path dir = fs::temp_directory_path() / ("capsflow_stress_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::string example = (fs::path(CAPSFLOW_SOURCE_DIR) / "examples" / "suspension_stress.toml").string();
+  std::string out;
+  ASSERT_EQ(capsflow("run " + example + " --threads 1 --no-plots --set time.t_end=7.5 --set output.membranes_every=0 --out " +
+                         (dir / "on").string(),
+                     &out),
+            0)
+      << out;
+  for (const auto& [capsule, first_last] : volumes(read(dir / "on" / "capsules.csv")))
+    EXPECT_LT(std::abs(first_last.second / first_last.first - 1), 1e-3) << "capsule " << capsule;
+  fs::remove_all(dir);
+}
