@@ -18,9 +18,11 @@ ContactOutput::ContactOutput(const config::Config& cfg, const std::filesystem::p
   warn_below_ = cfg.contact.min_gap_warning.value_or(cfg.smallest_spacing());
   finder_ = std::make_unique<sim::ContactFinder>(cfg.domain.size[0], cfg.domain.size[2], cfg.contact.range);
   const auto file = run_dir / "contacts.csv";
-  csv_.open(file, resumed ? std::ios::app : std::ios::trunc);
-  if (!csv_) throw IoError(fmt::format("cannot write '{}'", file.string()));
-  if (!resumed) csv_ << contacts_csv_header << '\n' << std::flush;
+  csv_.emplace(file, resumed);
+  if (!resumed) {
+    *csv_ << contacts_csv_header << "\n";
+    csv_->flush();
+  }
   log_.write(fmt::format("contact checks every {} steps: pairs closer than {} a are measured; overlap {}; warning below a gap of {:.4g} a",
                          every_, cfg.contact.range, stop_on_overlap_ ? "stops the run" : "is logged", warn_below_));
 }
@@ -35,7 +37,7 @@ void ContactOutput::check(const sim::Simulation& s, bool output_step) {
   // Pairs that are no longer close are re-armed for warnings.
   for (auto& [key, st] : state_) st = -st;  // mark as "not seen in this check"
   for (const auto& p : pairs) {
-    if (output_step) csv_ << fmt::format("{:.17g},{},{},{:.17g}\n", s.time(), p.a, p.b, p.gap);
+    if (output_step) *csv_ << fmt::format("{:.17g},{},{},{:.17g}\n", s.time(), p.a, p.b, p.gap);
     int& st = state_[{p.a, p.b}];
     const int before = std::abs(st);
     const int now = p.gap < 0 ? 2 : (p.gap < warn_below_ ? 1 : 0);
@@ -45,8 +47,8 @@ void ContactOutput::check(const sim::Simulation& s, bool output_step) {
           "membranes of capsules {} and {} overlap at step {} (t = {:.6g}): gap {:.3g} a near ({:.3f}, {:.3f}, {:.3f})",
           p.a, p.b, s.steps(), s.time(), p.gap, p.where.x, p.where.y, p.where.z);
       if (stop_on_overlap_) {
-        if (!output_step) csv_ << fmt::format("{:.17g},{},{},{:.17g}\n", s.time(), p.a, p.b, p.gap);
-        csv_.flush();
+        if (!output_step) *csv_ << fmt::format("{:.17g},{},{},{:.17g}\n", s.time(), p.a, p.b, p.gap);
+        csv_->flush();
         throw NumericalError(what + "; refine the grid and the meshes, shorten time.dt, or set contact.on_overlap = \"warn\"");
       }
       log_.write("warning: " + what);
@@ -57,7 +59,7 @@ void ContactOutput::check(const sim::Simulation& s, bool output_step) {
   }
   for (auto& [key, st] : state_)
     if (st < 0) st = 0;  // not close any more
-  if (output_step) csv_.flush();
+  if (output_step) csv_->flush();
 }
 
 }  // namespace capsflow::app

@@ -7,12 +7,13 @@
 // is logged once each time the pair comes that close. At output steps the
 // measured pairs are appended to RUN/contacts.csv (docs/output.md).
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "capsflow/config/config.hpp"
+#include "capsflow/io/appended_file.hpp"
 #include "capsflow/io/run_log.hpp"
 #include "capsflow/sim/contact.hpp"
 #include "capsflow/sim/simulation.hpp"
@@ -39,7 +40,7 @@ class ContactOutput {
   bool stop_on_overlap_ = true;
   double warn_below_ = 0;  // [a]; 0 = never
   io::RunLog& log_;
-  std::ofstream csv_;
+  std::optional<io::AppendedFile> csv_;  // when active
   std::unique_ptr<sim::ContactFinder> finder_;
   std::map<std::pair<int, int>, int> state_;  // 0: far, 1: below the warning gap, 2: overlapping
 };

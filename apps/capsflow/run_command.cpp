@@ -17,6 +17,7 @@
 #include "capsflow/sim/field_output.hpp"
 #include "capsflow/sim/membrane_output.hpp"
 #include "capsflow/sim/simulation.hpp"
+#include "capsflow/io/appended_file.hpp"
 #include "capsflow/io/progress.hpp"
 #include "capsflow/io/json_writer.hpp"
 #include "capsflow/io/run_directory.hpp"
@@ -85,14 +86,15 @@ std::pair<long, double> run_fluid_only(const config::Config& cfg, const io::RunD
   log.write(c.re > 0 ? fmt::format("pure fluid: Navier-Stokes, Re = {}, dt = {}, viscous terms {}", c.re, c.dt,
                                     c.implicitness == 1.0 ? "backward Euler" : "Crank-Nicolson")
                      : std::string("pure fluid: Stokes flow (one solve)"));
-  std::ofstream csv(dir.file("fluid.csv"));
-  if (!csv) throw IoError(fmt::format("cannot write '{}'", dir.file("fluid.csv").string()));
-  csv << fluid::fluid_csv_header() << '\n' << std::flush;
+  io::AppendedFile csv(dir.file("fluid.csv"), false);
+  csv << fluid::fluid_csv_header() << "\n";
+  csv.flush();
   io::Progress progress(0.0, c.t_end, 0, std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   double t_last = 0;
   long rows = 0;
   const long steps = fluid::run_pure_fluid(c, [&](const fluid::FluidDiagnostics& d) {
-    csv << fluid::fluid_csv_row(d) << '\n' << std::flush;  // a crash loses at most the current row
+    csv << fluid::fluid_csv_row(d) << "\n";
+    csv.flush();  // a crash loses at most the current row
     t_last = d.t;
     progress.update(c.re > 0 ? std::lround(d.t / c.dt) : 0, d.t);
     ++rows;
@@ -119,6 +121,7 @@ struct CapsuleRunResult {
   long steps = 0;
   double t = 0;
   std::vector<io::JsonObject> capsules;  // last diagnostics per capsule
+  long checkpoint_step = -1;             // the newest good checkpoint, -1: none yet
 };
 
 std::vector<io::JsonObject> capsule_summaries(const sim::Simulation& s, const std::vector<sim::CapsuleRow>& rows) {
@@ -145,18 +148,25 @@ void write_capsule_summary(const io::RunDirectory& dir, const config::Config& cf
 // Keeps the header and the rows up to time t of a time series (a resumed
 // run continues after its checkpoint; rows written after it are redone), the
 // row at t itself only if `keep_t` (it was an output step of the schedule and
-// not just the end of the earlier, shorter run).
-void truncate_series(const fs::path& file, double t, bool keep_t) {
+// not just the end of the earlier, shorter run). A row with another number of
+// cells than the header (cut short by a failed write) is dropped; a file that
+// lost its header line (emptied, say) gets `header` back.
+void truncate_series(const fs::path& file, const std::string& header, double t, bool keep_t) {
   std::ifstream in(file);
   if (!in) throw IoError(fmt::format("cannot read '{}' to continue it", file.string()));
-  std::string kept, line;
-  std::getline(in, line);
-  kept = line + '\n';
-  while (std::getline(in, line))
-    if (!line.empty()) {
-      const double row_t = std::strtod(line.c_str(), nullptr);
-      if (row_t < t || (row_t == t && keep_t)) kept += line + '\n';
-    }
+  std::string first, line;
+  std::getline(in, first);
+  const bool has_header = !first.empty() && !std::isdigit(static_cast<unsigned char>(first.front())) && first.front() != '-';
+  const std::string head = has_header ? first : header;
+  const auto cells = [](const std::string& l) { return std::count(l.begin(), l.end(), ','); };
+  std::string kept = head + '\n';
+  const auto keep_row = [&](const std::string& row) {
+    if (row.empty() || cells(row) != cells(head)) return;
+    const double row_t = std::strtod(row.c_str(), nullptr);
+    if (row_t < t || (row_t == t && keep_t)) kept += row + '\n';
+  };
+  if (!has_header) keep_row(first);
+  while (std::getline(in, line)) keep_row(line);
   in.close();
   io::write_file_atomic(file, kept);
 }
@@ -186,16 +196,15 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
                           s.implicitness() == 1.0 ? "backward Euler" : "Crank-Nicolson", s.dt() / (cfg.flow.Re * e.dx * e.dx)));
   if (resumed) {
     const bool on_schedule = s.steps() % cfg.output.every == 0;
-    truncate_series(dir.file("capsules.csv"), s.time(), on_schedule);
-    truncate_series(dir.file("fluid.csv"), s.time(), on_schedule);
-    if (fs::exists(dir.file("contacts.csv"))) truncate_series(dir.file("contacts.csv"), s.time(), on_schedule);
+    truncate_series(dir.file("capsules.csv"), capsule_csv_header(), s.time(), on_schedule);
+    truncate_series(dir.file("fluid.csv"), fluid::fluid_csv_header(), s.time(), on_schedule);
+    if (fs::exists(dir.file("contacts.csv")))
+      truncate_series(dir.file("contacts.csv"), contacts_csv_header, s.time(), on_schedule);
   }
-  const auto mode = resumed ? std::ios::app : std::ios::trunc;
-  std::ofstream caps(dir.file("capsules.csv"), std::ios::out | mode), fl(dir.file("fluid.csv"), std::ios::out | mode);
-  if (!caps || !fl) throw IoError(fmt::format("cannot write the time series in '{}'", dir.path().string()));
+  io::AppendedFile caps(dir.file("capsules.csv"), resumed), fl(dir.file("fluid.csv"), resumed);
   if (!resumed) {
-    caps << capsule_csv_header() << '\n';
-    fl << fluid::fluid_csv_header() << '\n';
+    caps << capsule_csv_header() << "\n";
+    fl << fluid::fluid_csv_header() << "\n";
   }
   // A resumed run keeps the earlier snapshots up to the last one of the schedule.
   const long every_m = std::max<long>(1, static_cast<long>(cfg.output.membranes_every));
@@ -211,16 +220,16 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
     const auto rows = s.capsule_rows();
-    for (std::size_t c = 0; c < rows.size(); ++c) caps << capsule_csv_row(s.time(), c, rows[c]) << '\n';
+    for (std::size_t c = 0; c < rows.size(); ++c) caps << capsule_csv_row(s.time(), c, rows[c]) << "\n";
     quality.check(s.steps(), s.time(), rows);
-    fl << fluid::fluid_csv_row(s.fluid_diagnostics()) << '\n';
+    fl << fluid::fluid_csv_row(s.fluid_diagnostics()) << "\n";
     caps.flush();  // a crash loses at most the current rows
     fl.flush();
     progress_out.steps = s.steps();
     progress_out.t = s.time();
     progress_out.capsules = capsule_summaries(s, rows);
   };
-  long checkpoint_step = -1;
+  long& checkpoint_step = progress_out.checkpoint_step;
   const auto checkpoint = [&] {
     const fs::path f = io::write_checkpoint(dir.path(), s.save_state(fingerprint));
     checkpoint_step = s.steps();
@@ -274,6 +283,50 @@ int report_stopped(int signal, const io::RunDirectory& dir, const config::Config
   std::cout << fmt::format("stopped by {} at step {} (t = {}), checkpoint written; continue with:\n  {}\n",
                            StopSignals::name(signal), last.steps, last.t, how);
   return StopSignals::exit_code(signal);
+}
+
+// A write that failed stops the run; the message says what the run
+// directory still holds and how to go on from it.
+WriteError stopped_by_write(const WriteError& e, const io::RunDirectory& dir, const CapsuleRunResult& last) {
+  const std::string state =
+      last.checkpoint_step < 0
+          ? "no checkpoint was written yet: free space and run the case again"
+          : fmt::format("the run directory keeps its last good checkpoint (step {}): free space, then continue with "
+                        "`capsflow resume {}`",
+                        last.checkpoint_step, dir.path().string());
+  const std::string what = e.what(), prefix = "cannot write '" + e.file() + "': ";
+  return WriteError(e.file(), what.substr(what.rfind(prefix, 0) == 0 ? prefix.size() : 0) + "; the run stopped; " + state);
+}
+
+// A failed run leaves its record (log.txt, summary.json "failed") if the disk
+// still takes it; a failure while writing that record is only reported, so
+// that the run ends with the first error.
+void record_failure(const io::RunDirectory& dir, const config::Config& cfg, io::RunLog& log, io::JsonObject j,
+                    const CapsuleRunResult& last, const std::string& error) {
+  try {
+    log.write("failed: " + error);
+    j.set("error", error);
+    if (cfg.capsules.empty()) dir.write_file_atomic("summary.json", j.dump());
+    else write_capsule_summary(dir, cfg, j, last.capsules);
+  } catch (const Error& also) {
+    std::cerr << "capsflow: could not record the failure in " << dir.path().string() << ": " << also.what() << '\n';
+  }
+}
+
+// Records a failure of run or resume and rethrows it (a write failure with
+// what the directory keeps). Call from a catch block.
+[[noreturn]] void fail_run(const io::RunDirectory& dir, const config::Config& cfg, io::RunLog& log, io::JsonObject j,
+                           const CapsuleRunResult& last) {
+  try {
+    throw;
+  } catch (const WriteError& e) {
+    const WriteError stopped = cfg.capsules.empty() ? e : stopped_by_write(e, dir, last);
+    record_failure(dir, cfg, log, j, last, stopped.what());
+    throw stopped;
+  } catch (const std::exception& e) {
+    record_failure(dir, cfg, log, j, last, e.what());
+    throw;
+  }
 }
 
 }  // namespace
@@ -335,13 +388,8 @@ int run_case(const RunOptions& opt) {
     }
     std::cout << fmt::format("run directory {}\n", dir.path().string());
     return 0;
-  } catch (const std::exception& e) {
-    // Leave a record of the failure in the run directory before reporting it.
-    log.write(std::string("failed: ") + e.what());
-    auto j = summary("failed", cfg, threads, elapsed(), failed_steps, last.t).set("error", e.what());
-    if (cfg.capsules.empty()) dir.write_file_atomic("summary.json", j.dump());
-    else write_capsule_summary(dir, cfg, j, last.capsules);
-    throw;
+  } catch (const std::exception&) {
+    fail_run(dir, cfg, log, summary("failed", cfg, threads, elapsed(), failed_steps, last.t), last);
   }
 }
 
@@ -372,15 +420,13 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   CapsuleRunResult last;
   last.steps = s.steps();
   last.t = s.time();
+  last.checkpoint_step = ck.checkpoint.step;
   int stopped = 0;
   try {
     const StopSignals stop_signals;
     stopped = run_capsules(cfg, dir, log, s, true, last);
-  } catch (const std::exception& e) {
-    log.write(std::string("failed: ") + e.what());
-    write_capsule_summary(dir, cfg, summary("failed", cfg, threads, elapsed(), last.steps, last.t).set("error", e.what()),
-                          last.capsules);
-    throw;
+  } catch (const std::exception&) {
+    fail_run(dir, cfg, log, summary("failed", cfg, threads, elapsed(), last.steps, last.t), last);
   }
   if (stopped != 0) {
     const int code = report_stopped(stopped, dir, cfg, log, summary("stopped", cfg, threads, elapsed(), s.steps(), s.time()), last);

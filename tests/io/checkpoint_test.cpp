@@ -97,3 +97,43 @@ TEST(Checkpoint, NoneWritten) {
     EXPECT_NE(std::string(e.what()).find("none was written"), std::string::npos);
   }
 }
+
+// A checkpoint whose write went wrong unnoticed (the hook zeros a quarter of
+// the file after HDF5 reported success) must not replace the good ones.
+TEST(Checkpoint, DamagedWriteIsCaughtByReadingItBackAndTheOlderOnesStay) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // a fresh process: the hook reads its variable once
+  TempRun run;
+  EXPECT_EXIT(
+      {
+        setenv("CAPSFLOW_FAIL_WRITE", "checkpoint/step_:3:silent", 1);
+        write_checkpoint(run.dir, sample(10));
+        write_checkpoint(run.dir, sample(20));
+        try {
+          write_checkpoint(run.dir, sample(30));
+        } catch (const WriteError& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          const bool kept = fs::exists(run.dir / "checkpoint/step_000000010.h5") &&
+                            fs::exists(run.dir / "checkpoint/step_000000020.h5") &&
+                            !fs::exists(run.dir / "checkpoint/step_000000030.h5");
+          std::exit(kept && read_latest_checkpoint(run.dir).checkpoint.step == 20 ? 0 : 2);
+        }
+        std::exit(1);
+      },
+      ::testing::ExitedWithCode(0), "cannot write '.*step_000000030.h5': it does not read back intact");
+}
+
+// A file named as a later step than it holds (a stray copy) is neither taken
+// for the newest state nor deleted by the pruning of older ones.
+TEST(Checkpoint, ChoosesByTheStepStoredInsideNotByTheName) {
+  TempRun run;
+  const fs::path ten = write_checkpoint(run.dir, sample(10));
+  write_checkpoint(run.dir, sample(20));
+  const fs::path stray = run.dir / "checkpoint" / "step_999999999.h5";
+  fs::copy_file(ten, stray);
+  EXPECT_EQ(read_latest_checkpoint(run.dir).checkpoint.step, 20);
+  write_checkpoint(run.dir, sample(30));
+  EXPECT_EQ(read_latest_checkpoint(run.dir).checkpoint.step, 30);
+  EXPECT_TRUE(fs::exists(stray));
+  EXPECT_TRUE(fs::exists(run.dir / "checkpoint/step_000000020.h5"));
+  EXPECT_FALSE(fs::exists(ten));
+}

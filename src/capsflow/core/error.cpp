@@ -8,6 +8,7 @@ const char* category_name(ErrorCategory c) {
     case ErrorCategory::io: return "io error";
     case ErrorCategory::numerical: return "numerical error";
     case ErrorCategory::unsupported: return "not available";
+    case ErrorCategory::write: return "write error";
   }
   return "error";
 }

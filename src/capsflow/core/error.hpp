@@ -7,7 +7,7 @@
 
 namespace capsflow {
 
-enum class ErrorCategory { config, io, numerical, unsupported };
+enum class ErrorCategory { config, io, numerical, unsupported, write };
 
 // Process exit codes, documented in docs/user-guide.md. 1 is left for
 // unexpected internal errors, CLI11 uses its own codes for usage errors.
@@ -17,6 +17,7 @@ constexpr int exit_code(ErrorCategory c) {
     case ErrorCategory::io: return 3;
     case ErrorCategory::numerical: return 4;
     case ErrorCategory::unsupported: return 5;
+    case ErrorCategory::write: return 6;
   }
   return 1;
 }
@@ -55,6 +56,19 @@ class NumericalError : public Error {
 class UnsupportedError : public Error {
  public:
   explicit UnsupportedError(const std::string& m) : Error(ErrorCategory::unsupported, m) {}
+};
+
+// A file could not be written (disk full, file-size limit, quota, I/O error):
+// its own exit code, so that scripts can tell "free space and resume" from a
+// bad input. The message names the file; file() gives it to the caller.
+class WriteError : public Error {
+ public:
+  WriteError(const std::string& file, const std::string& why)
+      : Error(ErrorCategory::write, "cannot write '" + file + "': " + why), file_(file) {}
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
 };
 
 }  // namespace capsflow

@@ -8,6 +8,7 @@
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/io/hdf5_file.hpp"
+#include "capsflow/io/write_check.hpp"
 
 namespace fs = std::filesystem;
 
@@ -44,8 +45,36 @@ std::vector<fs::path> checkpoint_files(const fs::path& dir) {
     const std::string name = e.path().filename().string();
     if (name.rfind("step_", 0) == 0 && e.path().extension() == ".h5") files.push_back(e.path());
   }
-  std::sort(files.begin(), files.end());  // zero-padded step numbers sort in time order
   return files;
+}
+
+// The step in a name we write (step_NNNNNNNNN.h5), -1 for any other name.
+long step_in_name(const fs::path& file) {
+  const std::string name = file.filename().string();
+  if (name.size() != 17 || name.find_first_not_of("0123456789", 5) != 14) return -1;
+  return std::stol(name.substr(5, 9));
+}
+
+// The step stored in a file's header, -1 if it has none that reads.
+long stored_step(const fs::path& file) {
+  try {
+    const auto header = read_h5_dataset(file, "/header");
+    return header.values.size() == 4 ? static_cast<long>(header.values[0]) : -1;
+  } catch (const Error&) {
+    return -1;
+  }
+}
+
+// Deletes the checkpoints we wrote before `step` but the newest `keep` - 1 of
+// them (the one of `step` is the keep-th). Other names, and later steps (a
+// stray copy, say), are not ours to delete.
+void prune_before(const fs::path& dir, long step, int keep) {
+  std::vector<std::pair<long, fs::path>> older;
+  for (const auto& f : checkpoint_files(dir))
+    if (const long s = step_in_name(f); s >= 0 && s < step) older.emplace_back(s, f);
+  std::sort(older.begin(), older.end());
+  std::error_code ec;
+  for (std::size_t i = 0; i + static_cast<std::size_t>(std::max(keep - 1, 0)) < older.size(); ++i) fs::remove(older[i].second, ec);
 }
 
 // The header values are stored as datasets of doubles (the checksum split into two 32-bit halves,
@@ -74,13 +103,29 @@ Checkpoint read_checkpoint(const fs::path& file) {
 
 std::vector<double> code_points(const std::string& s) { return {s.begin(), s.end()}; }
 
+// Reads a checkpoint just written back: a write that failed unnoticed (a lost
+// block on a full disk) must not pass for the good state. A bad one is deleted.
+void verify_written(const fs::path& file, long step, std::uint64_t sum) {
+  std::string why;
+  try {
+    const Checkpoint back = read_checkpoint(file);
+    if (back.step != step || checkpoint_checksum(back) != sum) why = "it reads back with another step or checksum";
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  if (why.empty()) return;
+  std::error_code ec;
+  fs::remove(file, ec);
+  throw WriteError(file.string(), "it does not read back intact (" + why + "); deleted, the older checkpoints are kept");
+}
+
 }  // namespace
 
 fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c, int keep) {
   const fs::path dir = run_dir / "checkpoint";
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw IoError(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
+  if (ec) throw WriteError(dir.string(), "cannot create the directory: " + ec.message());
   const fs::path file = dir / fmt::format("step_{:09d}.h5", c.step);
   const std::uint64_t sum = checkpoint_checksum(c);
   H5Writer h5(file);
@@ -99,27 +144,32 @@ fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c, int keep
   const auto names = code_points(joined);
   h5.write("/names", names.data(), names.size(), 1);
   h5.close();
-  auto files = checkpoint_files(dir);
-  while (static_cast<int>(files.size()) > keep) {
-    fs::remove(files.front(), ec);
-    files.erase(files.begin());
-  }
+  verify_written(file, c.step, sum);
+  sync_file(file);
+  prune_before(dir, c.step, keep);  // only now: the new one is known good
   return file;
 }
 
 CheckpointRead read_latest_checkpoint(const fs::path& run_dir) {
-  const auto files = checkpoint_files(run_dir / "checkpoint");
+  // Newest by the step stored inside, not by the name: a stray or renamed
+  // file must not pass for the latest state.
   CheckpointRead r;
-  for (auto it = files.rbegin(); it != files.rend(); ++it) {
+  std::vector<std::pair<long, fs::path>> files;
+  for (const auto& f : checkpoint_files(run_dir / "checkpoint")) {
+    if (const long step = stored_step(f); step >= 0) files.emplace_back(step, f);
+    else r.skipped.push_back(fmt::format("{}: its header does not read (damaged file)", f.string()));
+  }
+  std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) { return a > b; });
+  for (const auto& [step, file] : files) {
     try {
-      r.checkpoint = read_checkpoint(*it);
-      r.file = *it;
+      r.checkpoint = read_checkpoint(file);
+      r.file = file;
       return r;
     } catch (const Error& e) {
-      r.skipped.push_back(fmt::format("{}: {}", it->string(), e.what()));
+      r.skipped.push_back(fmt::format("{}: {}", file.string(), e.what()));
     }
   }
-  std::string why = files.empty() ? "none was written" : "every file is damaged";
+  std::string why = files.empty() && r.skipped.empty() ? "none was written" : "every file is damaged";
   for (const auto& s : r.skipped) why += "\n  " + s;
   throw IoError(fmt::format("'{}' has no checkpoint to resume from ({})", run_dir.string(), why));
 }

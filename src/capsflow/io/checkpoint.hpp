@@ -3,9 +3,11 @@
 // with the step, the time and the configuration fingerprint, in
 // RUN/checkpoint/step_NNNNNNNNN.h5. Each file is written under a temporary
 // name and renamed, carries a checksum (64-bit FNV-1a over every array's
-// bytes, in order), and only the newest `keep` files are kept. Reading takes
-// the newest file whose checksum matches, skipping (and reporting) damaged
-// ones; a checkpoint of another configuration is refused.
+// bytes, in order), is read back and its checksum compared before it counts
+// (a failed write is a WriteError and the older files stay), and only then
+// are all but the newest `keep` files deleted. Reading takes the file with
+// the newest step stored inside whose checksum matches, skipping (and
+// reporting) damaged ones; a checkpoint of another configuration is refused.
 #include <cstdint>
 #include <filesystem>
 #include <string>

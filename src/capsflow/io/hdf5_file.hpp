@@ -1,9 +1,10 @@
 #pragma once
 // A small RAII layer over the HDF5 C library: create a file, write and read
 // 1-D / 2-D datasets of doubles or ints by path ("/capsule_0/points"),
-// creating the groups on the way. Every failure is an IoError naming the file
-// and the dataset. Writes go to a temporary name and are renamed on close()
-// so a reader never sees a half-written file.
+// creating the groups on the way. A failed write is a WriteError naming the
+// file and the dataset, a failed read an IoError. Writes go to a temporary
+// name, are flushed, closed and checked to open again, and only then renamed
+// into place by close(), so a reader never sees a half-written file.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -14,7 +15,7 @@ namespace capsflow::io {
 class H5Writer {
  public:
   explicit H5Writer(std::filesystem::path path);  // creates path + ".tmp-<pid>"
-  ~H5Writer();                                     // abandons the temporary file unless closed
+  ~H5Writer();                                     // abandons the temporary file unless close() succeeded
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
 
@@ -24,12 +25,13 @@ class H5Writer {
   // Any rank, slowest dimension first (C order).
   void write(const std::string& dataset, const double* data, const std::vector<std::size_t>& dims);
   void attribute(const std::string& name, double value);  // on the root group
-  void close();                                           // flush and rename into place
+  void close();                                           // flush, check and rename into place (WriteError)
 
  private:
   long long group_for(const std::string& dataset);
   std::filesystem::path path_, tmp_;
   long long file_ = -1;
+  bool closed_ = false;  // renamed into place
 };
 
 struct H5Dataset {

@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/io/write_check.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,23 +56,19 @@ void replace_directory(const fs::path& staging, const fs::path& target) {
 
 void write_file_atomic(const fs::path& path, const std::string& content) {
   const fs::path tmp = path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), unique_suffix());
-  {
+  try {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(errno)));
+    if (!out) throw WriteError(path.string(), fmt::format("cannot create '{}': {}", tmp.string(), std::strerror(errno)));
     out << content;
-    out.flush();
-    if (!out) {
-      std::error_code ignore;
-      fs::remove(tmp, ignore);
-      throw IoError(fmt::format("cannot write '{}' (disk full?)", tmp.string()));
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
+    out.close();  // flushes: a full disk shows here
+    check_write(path, !out.fail());
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) throw WriteError(path.string(), fmt::format("cannot rename '{}' into place: {}", tmp.string(), ec.message()));
+  } catch (...) {
     std::error_code ignore;
-    fs::remove(tmp, ignore);
-    fail(fmt::format("cannot rename '{}' to '{}'", tmp.string(), path.string()), ec);
+    fs::remove(tmp, ignore);  // the old content stays
+    throw;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/io/write_check.hpp"
 
 namespace capsflow::io {
 
@@ -28,7 +29,7 @@ RunLog::RunLog(const std::filesystem::path& path, bool echo) : path_(path), out_
 void RunLog::write(const std::string& line) {
   out_ << utc_timestamp() << "  " << line << '\n';
   out_.flush();
-  if (!out_) throw IoError(fmt::format("cannot write log file '{}'", path_.string()));
+  check_write(path_, static_cast<bool>(out_));
   if (echo_) std::cerr << line << '\n';
 }
 
