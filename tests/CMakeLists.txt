@@ -65,6 +65,8 @@ capsflow_test(test_stop_and_kill LABEL integration SOURCES apps/stop_and_kill_te
 add_dependencies(test_stop_and_kill capsflow)
 capsflow_test(test_write_failure LABEL integration SOURCES apps/write_failure_test.cpp LIBS capsflow_io)
 add_dependencies(test_write_failure capsflow)
+capsflow_test(test_run_directory_guard LABEL integration SOURCES apps/run_directory_guard_test.cpp LIBS capsflow_io)
+add_dependencies(test_run_directory_guard capsflow)
 add_subdirectory(tools)
 capsflow_test(test_membrane_output LABEL unit SOURCES sim/membrane_output_test.cpp LIBS capsflow_sim)
 

@@ -349,6 +349,7 @@ int run_case(const RunOptions& opt) {
   log.write("command: " + opt.command_line);
   log.write(fmt::format("config {} (fingerprint {}), {} OpenMP threads", cfg.resolved.source,
                         cfg.resolved.fingerprint(), threads));
+  for (const auto& w : dir.warnings()) log.write("warning: " + w);
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };

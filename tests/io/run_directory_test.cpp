@@ -1,12 +1,17 @@
 // Catches: a run that overwrites an earlier one without --force, --force
-// deleting something that is not a run directory, staging leftovers, and
-// files seen half-written.
+// deleting something that is not a run directory capsflow made (no marker),
+// or files in one that capsflow did not write, or leaving a half-replaced
+// directory when the old run cannot be deleted; a second writer not refused
+// while the lock is held; staging leftovers, and files seen half-written.
 #include "capsflow/io/run_directory.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "capsflow/core/error.hpp"
@@ -56,12 +61,100 @@ TEST_F(RunDirectoryTest, RefusesExistingWithoutForce) {
 }
 
 TEST_F(RunDirectoryTest, ForceReplacesAPreviousRun) {
-  auto first = RunDirectory::create(root / "run", "x = 1\n", false);
-  std::ofstream(first.file("old_output.csv")) << "t\n";
+  {
+    auto first = RunDirectory::create(root / "run", "x = 1\n", false);
+    std::ofstream(first.file("capsules.csv")) << "t\n";
+    fs::create_directories(first.file("checkpoint"));
+    std::ofstream(first.file("checkpoint") / "step_000000010.h5") << "...";
+  }  // its lock is released with the last copy
   const auto dir = RunDirectory::create(root / "run/", "x = 2\n", true);
   EXPECT_EQ(read(dir.file("config.toml")), "x = 2\n");
-  EXPECT_FALSE(fs::exists(dir.file("old_output.csv")));
+  EXPECT_FALSE(fs::exists(dir.file("capsules.csv")));
+  EXPECT_FALSE(fs::exists(dir.file("checkpoint")));
+  EXPECT_TRUE(dir.warnings().empty());
   EXPECT_EQ(entries(), 1u) << "old run or staging directory left behind";
+}
+
+// The case: `run config.toml --out . --force` in a project folder.
+TEST_F(RunDirectoryTest, ForceRefusesAFolderCapsflowDidNotMakeEvenWithAConfigToml) {
+  const fs::path project = root / "project";
+  fs::create_directories(project / "src");
+  std::ofstream(project / "config.toml") << "[grid]\n";
+  std::ofstream(project / "src" / "main.c") << "int main() {}\n";
+  try {
+    RunDirectory::create(project, "x = 1\n", true);
+    FAIL() << "a project folder was replaced";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(".capsflow-run"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(project / "src" / "main.c"));
+  EXPECT_EQ(read(project / "config.toml"), "[grid]\n");
+}
+
+TEST_F(RunDirectoryTest, ForceRefusesARunHoldingForeignFilesAndNamesThem) {
+  {
+    const auto first = RunDirectory::create(root / "run", "x = 1\n", false);
+    std::ofstream(first.file("notes.txt")) << "my notes";
+    fs::create_directories(first.file("checkpoint"));
+    std::ofstream(first.file("checkpoint") / "backup.tar") << "...";
+  }
+  try {
+    RunDirectory::create(root / "run", "x = 2\n", true);
+    FAIL() << "foreign files deleted";
+  } catch (const IoError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("capsflow did not write: checkpoint/backup.tar, notes.txt"), std::string::npos) << m;
+    EXPECT_NE(m.find("move them out or choose another --out"), std::string::npos) << m;
+  }
+  EXPECT_EQ(read(root / "run" / "notes.txt"), "my notes");
+  EXPECT_EQ(read(root / "run" / "config.toml"), "x = 1\n");
+}
+
+TEST_F(RunDirectoryTest, ASecondWriterIsRefusedWithTheHoldersPid) {
+  {
+    const auto writing = RunDirectory::create(root / "run", "x = 1\n", false);
+    for (const auto& second : {std::function<void()>([&] { RunDirectory::open(root / "run"); }),
+                               std::function<void()>([&] { RunDirectory::create(root / "run", "x = 2\n", true); })}) {
+      try {
+        second();
+        FAIL() << "second writer let in";
+      } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("is being written by capsflow process " + std::to_string(getpid())),
+                  std::string::npos) << e.what();
+      }
+    }
+    EXPECT_EQ(read(root / "run" / "config.toml"), "x = 1\n");
+  }
+  EXPECT_NO_THROW(RunDirectory::open(root / "run"));  // released with the writer
+}
+
+// "Complete or absent": an old run that cannot be deleted is refused before
+// anything changes. Permissions do not bind root, so the attempt runs as nobody.
+TEST_F(RunDirectoryTest, ForceOverAReadOnlyRunRefusesAndKeepsItWhole) {
+  { const auto old = RunDirectory::create(root / "run", "x = 1\n", false); }
+  std::ofstream(root / "run" / "summary.json") << "{}";
+  if (geteuid() == 0) {
+    for (const auto& e : fs::recursive_directory_iterator(root)) ASSERT_EQ(chown(e.path().c_str(), 65534, 65534), 0);
+    ASSERT_EQ(chown(root.c_str(), 65534, 65534), 0);
+  }
+  fs::permissions(root / "run", fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write, fs::perm_options::remove);
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) std::exit(3);
+        try {
+          RunDirectory::create(root / "run", "x = 2\n", true);
+        } catch (const IoError& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          std::exit(0);
+        }
+        std::exit(1);
+      },
+      ::testing::ExitedWithCode(0), "is not writable, so the old run could not be deleted; make it writable");
+  fs::permissions(root / "run", fs::perms::owner_write, fs::perm_options::add);
+  EXPECT_EQ(read(root / "run" / "config.toml"), "x = 1\n");
+  EXPECT_EQ(read(root / "run" / "summary.json"), "{}");
+  EXPECT_EQ(entries(), 1u) << "a half-made directory left behind";
 }
 
 TEST_F(RunDirectoryTest, ForceNeverDeletesSomethingElse) {
@@ -89,7 +182,8 @@ TEST_F(RunDirectoryTest, AtomicWriteReplacesWholeFile) {
   dir.write_file_atomic("summary.json", "{\"a\": 1}");
   dir.write_file_atomic("summary.json", "{}");
   EXPECT_EQ(read(dir.file("summary.json")), "{}");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), {}), 2) << "temporary file left behind";
+  // config.toml, summary.json, the marker and the lock
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), {}), 4) << "temporary file left behind";
 }
 
 TEST(DefaultRunPath, StemAndTimestamp) {

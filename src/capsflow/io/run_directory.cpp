@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <system_error>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/io/run_contents.hpp"
 #include "capsflow/io/write_check.hpp"
 
 namespace fs = std::filesystem;
@@ -36,8 +38,47 @@ bool is_empty_directory(const fs::path& p) {
   throw IoError(fmt::format("{}: {}", what, ec.message()));
 }
 
-// Moves an old run out of the way, puts the new one in, then deletes the old.
-void replace_directory(const fs::path& staging, const fs::path& target) {
+std::string listed(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size() && i < 10; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > 10) s += fmt::format(" and {} more", names.size() - 10);
+  return s;
+}
+
+std::vector<std::string> entries_of(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// What --force may replace: a directory capsflow made (its marker), that no
+// other process is writing (its lock, held from here until it is deleted),
+// holding only capsflow's own files, all of which this process can delete
+// (so that the replacement cannot stop half way). Anything else is refused
+// before anything changes.
+std::shared_ptr<RunLock> check_replaceable(const fs::path& target, const fs::path& shown) {
+  const std::string refuse = "refusing to replace it even with --force";
+  if (!fs::is_directory(target))
+    throw IoError(fmt::format("'{}' exists and is not a directory; {}: choose another --out", shown.string(), refuse));
+  if (!has_run_marker(target))
+    throw IoError(fmt::format("'{}' was not made by capsflow (it has no {} file) and holds {}; {}: choose another --out",
+                              shown.string(), run_marker_name, listed(entries_of(target)), refuse));
+  if (const auto dir = undeletable_directory(target))
+    throw IoError(fmt::format("cannot replace '{}' with --force: '{}' is not writable, so the old run could not be deleted; "
+                              "make it writable (chmod -R u+w '{}') or choose another --out",
+                              shown.string(), dir->string(), target.string()));
+  auto lock = RunLock::acquire(target);
+  if (const auto foreign = foreign_entries(target); !foreign.empty())
+    throw IoError(fmt::format("'{}' holds files capsflow did not write: {}; {}: move them out or choose another --out",
+                              shown.string(), listed(foreign), refuse));
+  return lock;
+}
+
+// Moves an old run out of the way, puts the new one in, then deletes the old;
+// returns a warning if the old one could not be deleted in full.
+std::string replace_directory(const fs::path& staging, const fs::path& target) {
   std::error_code ec;
   const fs::path old = target.parent_path() / fmt::format(".{}.old-{}", target.filename().string(), unique_suffix());
   fs::rename(target, old, ec);
@@ -49,7 +90,14 @@ void replace_directory(const fs::path& staging, const fs::path& target) {
     fail(fmt::format("cannot create run directory '{}'", target.string()), ec);
   }
   fs::remove_all(old, ec);
-  if (ec) fail(fmt::format("replaced '{}' but cannot delete the old run kept at '{}'", target.string(), old.string()), ec);
+  // The new run is complete and goes on: what is left of the old one is only reported.
+  return ec ? fmt::format("could not delete all of the replaced run, left at '{}': {}", old.string(), ec.message()) : "";
+}
+
+// The marker that makes a directory one --force may replace later.
+std::string marker_text() {
+  return "This directory is a capsflow run directory; `capsflow run --force` may replace it\n"
+         "(and only the files capsflow writes). Do not put other files here.\n";
 }
 
 }  // namespace
@@ -79,10 +127,7 @@ RunDirectory RunDirectory::create(const fs::path& path_in, const std::string& co
   if (exists && !force)
     throw IoError(fmt::format("run directory '{}' already exists; choose another --out or add --force to replace it",
                               path_in.string()));
-  if (exists && !is_run_directory(target) && !is_empty_directory(target))
-    throw IoError(fmt::format("'{}' exists and is not a capsflow run directory (no config.toml); "
-                              "refusing to replace it even with --force",
-                              path_in.string()));
+  const std::shared_ptr<RunLock> old_lock = exists && !is_empty_directory(target) ? check_replaceable(target, path_in) : nullptr;
   std::error_code ec;
   fs::create_directories(target.parent_path(), ec);
   if (ec) fail(fmt::format("cannot create '{}'", target.parent_path().string()), ec);
@@ -90,14 +135,17 @@ RunDirectory RunDirectory::create(const fs::path& path_in, const std::string& co
   const fs::path staging = target.parent_path() / fmt::format(".{}.tmp-{}", target.filename().string(), unique_suffix());
   fs::create_directory(staging, ec);
   if (ec) fail(fmt::format("cannot create '{}'", staging.string()), ec);
+  RunDirectory dir(target);
   try {
+    io::write_file_atomic(staging / run_marker_name, marker_text());
     io::write_file_atomic(staging / "config.toml", config_toml);
+    dir.lock_ = RunLock::acquire(staging);  // moves with the directory
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;
   }
   if (exists) {
-    replace_directory(staging, target);
+    if (const std::string w = replace_directory(staging, target); !w.empty()) dir.warnings_.push_back(w);
   } else {
     fs::rename(staging, target, ec);  // fails if someone created it meanwhile
     if (ec) {
@@ -106,14 +154,16 @@ RunDirectory RunDirectory::create(const fs::path& path_in, const std::string& co
       fail(fmt::format("cannot create run directory '{}'", path_in.string()), ec);
     }
   }
-  return RunDirectory(target);
+  return dir;
 }
 
 RunDirectory RunDirectory::open(const fs::path& path) {
   if (!fs::is_directory(path)) throw IoError(fmt::format("run directory '{}' does not exist", path.string()));
   if (!is_run_directory(path))
     throw IoError(fmt::format("'{}' is not a capsflow run directory (it has no config.toml)", path.string()));
-  return RunDirectory(fs::absolute(path).lexically_normal());
+  RunDirectory dir(fs::absolute(path).lexically_normal());
+  dir.lock_ = RunLock::acquire(dir.path_);
+  return dir;
 }
 
 void RunDirectory::write_file_atomic(const std::string& name, const std::string& content) const {
