@@ -30,6 +30,7 @@ add_dependencies(test_cli capsflow)
 capsflow_test(test_bifurcate_bisection LABEL unit SOURCES apps/bifurcate_bisection_test.cpp LIBS capsflow_app)
 capsflow_test(test_campaign LABEL unit SOURCES apps/campaign_test.cpp LIBS capsflow_app)
 capsflow_test(test_quality_watch LABEL unit SOURCES apps/quality_watch_test.cpp LIBS capsflow_app)
+capsflow_test(test_image_watch LABEL unit SOURCES apps/image_watch_test.cpp LIBS capsflow_app)
 capsflow_test(test_campaign_cli LABEL integration SOURCES apps/campaign_cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_campaign_cli capsflow)
 

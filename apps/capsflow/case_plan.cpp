@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "capsflow/sim/capsule.hpp"
+#include "memory_check.hpp"
 
 namespace capsflow::app {
 
@@ -35,15 +36,33 @@ std::optional<double> capsule_volume(const config::CapsuleConfig& c) {
   return sim::evans_fung_volume * R0 * R0 * R0;
 }
 
-std::optional<double> half_height(const config::CapsuleConfig& c) {
+// Half the capsule's extent along axis d (0 x, 1 y, 2 z); exact for spheres
+// and ellipsoids, none for the biconcave cell.
+std::optional<double> half_extent(const config::CapsuleConfig& c, int d) {
   if (c.shape == Shape::sphere) return 1.0;
-  if (c.shape == Shape::ellipsoid && c.axes) {  // rotated: sqrt(sum_k R_yk^2 s_k^2)
+  if (c.shape == Shape::ellipsoid && c.axes) {  // rotated: sqrt(sum_k R_dk^2 s_k^2)
     const auto R = c.rotation();
     double h2 = 0;
-    for (int k = 0; k < 3; ++k) h2 += R[1][k] * R[1][k] * (*c.axes)[k] * (*c.axes)[k];
+    for (int k = 0; k < 3; ++k) h2 += R[d][k] * R[d][k] * (*c.axes)[k] * (*c.axes)[k];
     return std::sqrt(h2);
   }
   return std::nullopt;
+}
+
+// A capsule that reaches its own periodic image in x or z (within the width
+// 4 h of the two kernels) is spread onto the fluid on top of itself.
+void warn_periodic_images(const config::Config& cfg, std::size_t i, const config::Real3& spacing, std::vector<std::string>& warnings) {
+  const auto& c = cfg.capsules[i];
+  for (const int d : {0, 2}) {
+    // The biconcave cell: its rim radius bounds it in every direction.
+    const double half = half_extent(c, d).value_or(sim::evans_fung_rim_radius_for(c.length_scale));
+    const double gap = cfg.domain.size[d] - 2.0 * half, kernels = 2.0 * kernel_half_width * spacing[d];
+    if (gap < kernels)
+      warnings.push_back(fmt::format(
+          "capsule[{0}] is {1:.4g} a long along {2}, and the periodic box {3:.4g} a: it is {4:.3g} a from its own periodic "
+          "image, within the kernel width 4 h = {5:.3g} a; enlarge domain.size[{6}]",
+          i, 2.0 * half, d == 0 ? 'x' : 'z', cfg.domain.size[d], gap, kernels, d));
+  }
 }
 
 CapsulePlan plan_capsule(const config::CapsuleConfig& c, double half_ly) {
@@ -55,7 +74,7 @@ CapsulePlan plan_capsule(const config::CapsuleConfig& c, double half_ly) {
     const double area = 4.0 * std::numbers::pi / static_cast<double>(p.elements);
     p.mean_edge = std::sqrt(4.0 * area / std::sqrt(3.0));
   }
-  if (auto hh = half_height(c)) p.wall_gap = half_ly - std::abs(c.center[1]) - *hh;
+  if (auto hh = half_extent(c, 1)) p.wall_gap = half_ly - std::abs(c.center[1]) - *hh;
   p.volume = capsule_volume(c);
   return p;
 }
@@ -90,6 +109,7 @@ CasePlan make_plan(const config::Config& cfg) {
       plan.warnings.push_back(fmt::format(
           "capsule[{}]: membrane is {:.3g} a from a wall, closer than the kernel half-width 2 h = {:.3g} a",
           i, *p.wall_gap, kernel_half_width * plan.spacing[1]));
+    warn_periodic_images(cfg, i, plan.spacing, plan.warnings);
     if (p.volume) total_volume += *p.volume;
     else all_known = false;
     plan.capsules.push_back(p);
@@ -98,6 +118,11 @@ CasePlan make_plan(const config::Config& cfg) {
     const auto& L = cfg.domain.size;
     plan.volume_fraction = total_volume / (L[0] * L[1] * L[2]);
   }
+  plan.memory = memory_needed(cfg);
+  if (const auto have = memory_available(); have && plan.memory > *have)
+    plan.warnings.push_back(fmt::format("the fluid arrays need at least {}, more than the {} available here: `capsflow run` "
+                                        "refuses this grid on this machine",
+                                        format_bytes(plan.memory), format_bytes(*have)));
   return plan;
 }
 
@@ -151,6 +176,7 @@ std::string describe(const config::Config& cfg, const CasePlan& plan) {
     if (p.wall_gap) s += fmt::format("      gap to the nearer wall {:.4g} a = {:.3g} h\n", *p.wall_gap, *p.wall_gap / plan.spacing[1]);
   }
   if (plan.volume_fraction) s += fmt::format("volume fraction {:.4g} %\n", 100.0 * *plan.volume_fraction);
+  s += fmt::format("memory   at least {} (the fluid arrays)\n", format_bytes(plan.memory));
   for (const auto& w : plan.warnings) s += "warning: " + w + "\n";
   return s;
 }

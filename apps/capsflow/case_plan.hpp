@@ -23,6 +23,7 @@ struct CasePlan {
   long long cells = 0;
   std::vector<CapsulePlan> capsules;
   std::optional<double> volume_fraction;    // of the box, when every capsule volume is known
+  double memory = 0;                        // bytes the fluid arrays need at least (memory_check.hpp)
   std::vector<std::string> warnings;
 };
 

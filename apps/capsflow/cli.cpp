@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <optional>
 
 #include "capsflow/config/explain.hpp"
 #include "capsflow/core/build_info.hpp"
@@ -56,6 +57,18 @@ int run_analyze(AnalyzeOptions opt, const std::vector<double>& window) {
   }
   std::cout << analyze_run(opt);
   return 0;
+}
+
+// CLI11 says only "argument was not expected" for a mistyped command; name
+// it and the commands there are.
+std::optional<std::string> unknown_command(const CLI::App& app, int argc, const char* const* argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  std::string names;
+  for (const auto* sub : app.get_subcommands({})) {
+    if (sub->get_name() == argv[1]) return std::nullopt;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return fmt::format("capsflow: unknown command '{}'; the commands are {} (capsflow --help)", argv[1], names);
 }
 
 int dispatch(int argc, const char* const* argv) {
@@ -126,7 +139,8 @@ int dispatch(int argc, const char* const* argv) {
       ->check(CLI::IsMember({"central", "recursive"}))->capture_default_str();
   surface->add_option("--radius", surf.radius, "Radius (sphere), scale (ellipsoid) or rim radius R0 (biconcave), in a")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  surface->add_option("--axes", surf.axes, "Ellipsoid semi-axes (times --radius)")->expected(3)->delimiter(',');
+  // std::array<double, 3> already takes three values; expected(3) would ask for three arrays.
+  surface->add_option("--axes", surf.axes, "Ellipsoid semi-axes a,b,c (times --radius)")->delimiter(',');
   surface->add_option("--mesh", surf.mesh_file, "Closed genus-0 OFF or OBJ mesh instead of a generated shape");
   surface->add_flag("--json", surf_json, "Print JSON");
 
@@ -159,6 +173,10 @@ int dispatch(int argc, const char* const* argv) {
   std::vector<double> analyze_window;
   auto* analyze = add_analyze_command(app, analyze_opt, analyze_window);
 
+  if (const auto unknown = unknown_command(app, argc, argv)) {
+    std::cerr << *unknown << '\n';
+    return static_cast<int>(CLI::ExitCodes::ExtrasError);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -167,6 +185,9 @@ int dispatch(int argc, const char* const* argv) {
 
   if (run->parsed()) {
     if (!config_file.empty()) run_opt.config = fs::path(config_file);
+    if (run->count("--out") > 0 && out_dir.empty())
+      throw ConfigError("--out '': the run directory name is empty; name a directory, or leave --out out for "
+                        "runs/<config name>-<UTC time>");
     if (!out_dir.empty()) run_opt.out = fs::path(out_dir);
     run_opt.command_line = joined_command_line(argc, argv);
     run_opt.plots = !no_plots;

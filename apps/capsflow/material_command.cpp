@@ -53,10 +53,16 @@ double inflation_pressure(const membrane::MembraneModel& model, int level, doubl
   return num / den;
 }
 
+constexpr double min_stretch = 0.1, max_stretch = 10.0;
+
 }  // namespace
 
 MaterialResult material_test(const MaterialOptions& o) {
-  if (!(o.stretch > 0)) throw ConfigError(fmt::format("--stretch {}: must be > 0", o.stretch));
+  // Beyond tenfold stretch or compression the laws are far outside their range of validity and
+  // their tensions overflow or the lateral-stretch solve fails: refused, not an internal error.
+  if (!(o.stretch >= min_stretch && o.stretch <= max_stretch))
+    throw ConfigError(fmt::format("--stretch {}: must be {} <= stretch <= {} (1 is unstretched)", o.stretch, min_stretch,
+                                  max_stretch));
   const membrane::MembraneModel model = make_model(o);
   const membrane::InPlaneLaw& law = model.law;  // flat patches: the shell's is its neo-Hookean mid-surface
   MaterialResult r;

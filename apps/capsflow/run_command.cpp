@@ -10,6 +10,7 @@
 
 #include "capsflow/config/config.hpp"
 #include "capsflow/config/loader.hpp"
+#include "capsflow/config/value.hpp"
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/fluid/pure_fluid.hpp"
@@ -23,8 +24,10 @@
 #include "capsflow/io/run_directory.hpp"
 #include "capsflow/io/run_log.hpp"
 #include "case_plan.hpp"
+#include "memory_check.hpp"
 #include "plots.hpp"
 #include "contact_output.hpp"
+#include "image_watch.hpp"
 #include "quality_watch.hpp"
 #include "post_analysis.hpp"
 #include "signals.hpp"
@@ -216,12 +219,14 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   const auto write_fields = [&] { fields->write(s.steps(), s.time(), s.flow(), s.viscosity().centre); };
   ContactOutput contacts(cfg, dir.path(), log, resumed);  // contacts.csv, overlap checks (two or more capsules)
   QualityWatch quality(cfg.quality, log);
+  ImageWatch images(cfg, log);
   const std::string fingerprint = cfg.resolved.continuation_fingerprint();
   io::Progress progress(s.time(), cfg.time.t_end, s.steps(), std::cerr, io::Progress::Options{io::stderr_is_terminal(), 0.5, 60.0});
   const auto output = [&] {
     const auto rows = s.capsule_rows();
     for (std::size_t c = 0; c < rows.size(); ++c) caps << capsule_csv_row(s.time(), c, rows[c]) << "\n";
     quality.check(s.steps(), s.time(), rows);
+    images.check(s.steps(), s.time(), s.capsules());
     fl << fluid::fluid_csv_row(s.fluid_diagnostics()) << "\n";
     caps.flush();  // a crash loses at most the current rows
     fl.flush();
@@ -329,6 +334,23 @@ void record_failure(const io::RunDirectory& dir, const config::Config& cfg, io::
   }
 }
 
+// A resumed run keeps its time step (bitwise continuation), so it can end
+// exactly at time.t_end only if that is a whole number of steps, and not
+// before the checkpoint. Anything else is refused, saying what would do.
+void check_resumed_end(double t_end, const io::Checkpoint& ck, double dt) {
+  if (t_end < ck.t)
+    throw ConfigError(fmt::format("--set time.t_end={}: the checkpoint is at t = {} (step {}); a resumed run cannot end "
+                                  "before it. Give time.t_end >= {}",
+                                  config::format_real(t_end), config::format_real(ck.t), ck.step, config::format_real(ck.t)));
+  const double steps = t_end / dt;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps)) {
+    const double below = std::floor(steps) * dt, above = std::ceil(steps) * dt;
+    throw ConfigError(fmt::format("--set time.t_end={}: not a whole number of this run's time steps (dt = {}), so the run "
+                                  "could not end exactly there; the nearest ends are time.t_end={:.10g} and time.t_end={:.10g}",
+                                  config::format_real(t_end), config::format_real(dt), below, above));
+  }
+}
+
 }  // namespace
 
 std::string show_config(const std::optional<fs::path>& file, const std::vector<std::string>& overrides) {
@@ -339,6 +361,7 @@ std::string show_config(const std::optional<fs::path>& file, const std::vector<s
 int run_case(const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   const config::Config cfg = config::build(load(opt.config, opt.overrides));  // config errors: before anything is created
+  if (!opt.dry_run) check_memory(cfg);  // (a dry run reports it in the plan)
   const int threads = apply_threads(opt.threads);
   const fs::path out = opt.out ? *opt.out : io::default_run_path(opt.config ? opt.config->stem().string() : "default");
   const auto dir = io::RunDirectory::create(out, cfg.resolved.to_toml(), opt.force);
@@ -408,13 +431,14 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
                                   ck.file.string(), dir.file("config.toml").string(), ck.checkpoint.fingerprint,
                                   cfg.resolved.continuation_fingerprint()));
   if (cfg.capsules.empty()) throw UnsupportedError("resuming a fluid-only run is not supported (it is one solve, or cheap to redo)");
+  const double dt = ck.checkpoint.array("simulation").at(0);
+  check_resumed_end(cfg.time.t_end, ck.checkpoint, dt);
   const int threads = apply_threads(threads_opt);
   io::RunLog log(dir.file("log.txt"), false);
   log.write(fmt::format("resume from {} (step {}, t = {}), {} OpenMP threads", ck.file.filename().string(), ck.checkpoint.step,
                         ck.checkpoint.t, threads));
   for (const auto& skipped : ck.skipped) log.write("skipped damaged checkpoint: " + skipped);
   if (!overrides.empty()) io::write_file_atomic(dir.file("config.toml"), cfg.resolved.to_toml());
-  const double dt = ck.checkpoint.array("simulation").at(0);
   sim::Simulation s(cfg, threads, dt);
   s.restore_state(ck.checkpoint);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };

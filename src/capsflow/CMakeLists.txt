@@ -21,7 +21,7 @@ target_link_libraries(capsflow_packing PUBLIC capsflow_mesh PRIVATE capsflow_opt
 
 add_library(capsflow_config STATIC
   config/value.cpp config/schema.cpp config/resolved.cpp config/loader.cpp config/config.cpp config/explain.cpp
-  config/suspension.cpp)
+  config/suspension.cpp config/start_overlap.cpp)
 target_link_libraries(capsflow_config PUBLIC capsflow_core PRIVATE capsflow_packing capsflow_options fmt::fmt tomlplusplus::tomlplusplus)
 
 add_library(capsflow_subdivision STATIC

@@ -66,9 +66,10 @@ TEST(CasePlan, VolumeFractionOfBiconcaveCellsFollowsTheLengthScale) {
   // radius (74 (4 pi / 3) / 1024 = 0.3027); with a = R0 they would fill 11.4 % (docs/rbc.md).
   std::string cells = "[domain]\nsize = [16.0, 16.0, 4.0]\n";
   std::string rim = cells;
-  for (int i = 0; i < 74; ++i) {
-    cells += "[[capsule]]\nshape = \"biconcave\"\n";
-    rim += "[[capsule]]\nshape = \"biconcave\"\nlength_scale = \"rim\"\n";
+  for (int i = 0; i < 74; ++i) {  // on a 9 x 9 lattice 1.5 a apart in x-y (capsules may not overlap)
+    const std::string centre = "center = [" + std::to_string(1.5 * (i % 9 - 4)) + ", " + std::to_string(1.5 * (i / 9 - 4)) + ", 0.0]\n";
+    cells += "[[capsule]]\nshape = \"biconcave\"\n" + centre;
+    rim += "[[capsule]]\nshape = \"biconcave\"\nlength_scale = \"rim\"\n" + centre;
   }
   // R0 = 1 / 0.721622 carries 6 digits: the volume is 4 pi / 3 to 8e-7.
   EXPECT_NEAR(*plan_of(cells).volume_fraction, 74 * 4.0 / 3.0 * std::numbers::pi / 1024, 1e-6);

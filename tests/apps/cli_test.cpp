@@ -1,11 +1,14 @@
 // The command line as a user meets it: the real binary, its exit codes and
 // messages. Catches: bad input that exits 0, aborts or stack traces instead
-// of messages, a run directory missing its files, and overwritten runs.
+// of messages, a run directory missing its files, and overwritten runs; and
+// inputs that must be refused up front (issue 19): each refusal's exit code
+// and a message that names the key and what to change.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -263,4 +266,99 @@ TEST_F(Cli, ResumedRunIsBitwiseIdenticalToAnUninterruptedOne) {
   auto changed = capsflow("resume " + (dir / "parts").string() + " --set time.t_end=0.75");
   EXPECT_EQ(changed.code, 2);
   EXPECT_OUTPUT_HAS(changed, "another configuration");
+}
+
+// --- Refused up front, each naming the key and the fix ----------------------
+
+TEST_F(Cli, AGridThatCannotFitInMemoryIsRefusedBeforeAllocating) {
+  auto r = capsflow("run --out " + (dir / "huge").string() + " --set grid.cells=[4096,4096,4096]");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_OUTPUT_HAS(r, "grid.cells = [4096, 4096, 4096] needs at least ");
+  EXPECT_OUTPUT_HAS(r, "use fewer cells (grid.cells)");
+  EXPECT_FALSE(fs::exists(dir / "huge"));
+  auto plan = capsflow("run --dry-run --out " + (dir / "plan").string() + " --set grid.cells=[4096,4096,4096]");
+  EXPECT_EQ(plan.code, 0) << plan.output;
+  EXPECT_OUTPUT_HAS(plan, "memory   at least 2");  // 6.9e10 cells x 320 B: 22 TB
+  EXPECT_OUTPUT_HAS(plan, "refuses this grid on this machine");
+  EXPECT_OUTPUT_HAS(capsflow("run --dry-run --out " + (dir / "small").string()), "memory   at least 8");  // 64^3 x 320 B
+}
+
+TEST_F(Cli, CapsulesThatOverlapAtTheStartAreAConfigurationError) {
+  auto same = capsflow("run --dry-run " + write("same.toml", "[[capsule]]\ncenter = [0.0, 0.0, 0.0]\n[[capsule]]\n"
+                                                             "center = [0.0, 0.0, 0.0]\n"));
+  EXPECT_EQ(same.code, 2) << same.output;
+  EXPECT_OUTPUT_HAS(same, "same.toml:4:10: capsule[0] and capsule[1] overlap at the start: they have the same centre; "
+                          "move capsule[1].center");
+  // 1 a apart through the periodic boundary in x (Lx = 10): the unit spheres overlap by 1 a.
+  auto wrapped = capsflow("run --dry-run --set capsule[0].center=[-4.5,0.0,0.0] --set capsule[1].center=[4.5,0.0,0.0]");
+  EXPECT_EQ(wrapped.code, 2) << wrapped.output;
+  EXPECT_OUTPUT_HAS(wrapped, "their centres are 1 a apart through the periodic boundary and their surfaces overlap by about 1 a");
+  // Apart by a hair: accepted.
+  EXPECT_EQ(capsflow("run --dry-run --out " + (dir / "apart").string() +
+                     " --set capsule[0].center=[-1.05,0.0,0.0] --set capsule[1].center=[1.05,0.0,0.0]").code, 0);
+}
+
+TEST_F(Cli, ACapsuleLongerThanItsBoxIsWarnedInThePlan) {
+  auto r = capsflow("run --dry-run --out " + (dir / "long").string() +
+                    " --set domain.size=[6.3,10.0,10.0] --set capsule[0].shape=\"ellipsoid\" --set capsule[0].axes=[3.0,1.0,1.0]");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT_HAS(r, "warning: capsule[0] is 6 a long along x, and the periodic box 6.3 a: it is 0.3 a from its own "
+                       "periodic image, within the kernel width 4 h = 0.394 a");
+  EXPECT_OUTPUT_HAS(r, "enlarge domain.size[0]");
+}
+
+TEST_F(Cli, AbsurdDomainSizesAreRefusedByTheSchema) {
+  for (const char* size : {"[1e-300,10.0,10.0]", "[10.0,1e300,10.0]"}) {
+    auto r = capsflow(std::string("run --dry-run --set domain.size=") + size);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_OUTPUT_HAS(r, "domain.size");
+    EXPECT_OUTPUT_HAS(r, "must be 0.01 <= x <= 10000");
+  }
+}
+
+TEST_F(Cli, ASuspensionThatCannotFitIsRefusedAtOnce) {
+  const auto start = std::chrono::steady_clock::now();
+  auto r = capsflow("run --dry-run " + write("dense.toml", "[domain]\nsize = [16.0, 4.0, 16.0]\n[grid]\ncells = [64, 32, 64]\n"
+                                                            "[suspension]\ncount = 200\n[[capsule]]\nshape = \"biconcave\"\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_OUTPUT_HAS(r, "200 capsules cannot be packed");
+  EXPECT_OUTPUT_HAS(r, "lower suspension.count or suspension.volume_fraction, enlarge domain.size, or lower suspension.min_gap");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
+TEST_F(Cli, ResumeEndsExactlyAtTEndOrRefusesIt) {
+  const fs::path r = dir / "r";
+  ASSERT_EQ(capsflow("run --no-plots --out " + r.string() + " --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0]"
+                     " --set capsule[0].level=2 --set time.dt=0.004 --set time.t_end=0.08").code, 0);
+  auto before = capsflow("resume --no-plots " + r.string() + " --set time.t_end=0.04");
+  EXPECT_EQ(before.code, 2) << before.output;
+  EXPECT_OUTPUT_HAS(before, "--set time.t_end=0.04: the checkpoint is at t = 0.08 (step 20); a resumed run cannot end before it");
+  auto between = capsflow("resume --no-plots " + r.string() + " --set time.t_end=0.101");
+  EXPECT_EQ(between.code, 2) << between.output;
+  EXPECT_OUTPUT_HAS(between, "the nearest ends are time.t_end=0.1 and time.t_end=0.104");
+  // An emptied time series gets its header back.
+  std::ofstream(r / "capsules.csv", std::ios::trunc).close();
+  auto ok = capsflow("resume --no-plots " + r.string() + " --set time.t_end=0.1");
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(read(r / "summary.json").find("\"t\": 0.1,"), std::string::npos) << read(r / "summary.json");
+  EXPECT_EQ(read(r / "capsules.csv").rfind("t,capsule,cx,", 0), 0u) << read(r / "capsules.csv").substr(0, 80);
+}
+
+TEST_F(Cli, SmallerCommandLineMistakesAreNamed) {
+  auto unknown = capsflow("rn");
+  EXPECT_EQ(unknown.code, 109) << unknown.output;
+  EXPECT_OUTPUT_HAS(unknown, "unknown command 'rn'; the commands are run, resume");
+  auto empty = capsflow("run --dry-run --out ''");
+  EXPECT_EQ(empty.code, 2) << empty.output;
+  EXPECT_OUTPUT_HAS(empty, "--out '': the run directory name is empty");
+  auto key = capsflow("run --dry-run --set nosuch.key=1");
+  EXPECT_EQ(key.code, 2) << key.output;
+  EXPECT_OUTPUT_HAS(key, "--set nosuch.key=1: unknown section [nosuch]");
+  auto axes = capsflow("surface --shape ellipsoid --axes 1,1,1 --level 2");  // the syntax of docs/subdivision.md
+  EXPECT_EQ(axes.code, 0) << axes.output;
+  for (const char* s : {"1e-300", "1e300"}) {
+    auto stretch = capsflow(std::string("material --stretch ") + s);
+    EXPECT_EQ(stretch.code, 2) << stretch.output;
+    EXPECT_OUTPUT_HAS(stretch, "must be 0.1 <= stretch <= 10");
+  }
 }

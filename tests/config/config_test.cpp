@@ -1,6 +1,7 @@
 // Catches: typed values that differ from the validated ones (G/Ca factor,
 // dt "auto"), cross-key problems let through (capsule through a wall, dt >
-// t_end), resolved configs that do not load back identically, schema keys the
+// t_end, capsules overlapping at the start, directly or through the periodic
+// boundary) or invented (close but separate capsules refused), resolved configs that do not load back identically, schema keys the
 // builder forgets to read, and a shipped default example that has drifted
 // from the built-in default case.
 #include "capsflow/config/config.hpp"
@@ -69,6 +70,22 @@ TEST(Build, CapsuleThroughTheWallIsRejected) {
   EXPECT_THROW(build_text("[domain]\nsize = [10, 4, 10]\n[[capsule]]\nshape = \"ellipsoid\"\naxes = [1, 1.5, 1]\n"
                           "center = [0, 0.6, 0]\n"),
                ConfigError);
+}
+
+TEST(Build, CapsulesOverlappingAtTheStartAreRejectedAndCloseOnesAccepted) {
+  const std::string pair = "[[capsule]]\nshape = \"ellipsoid\"\naxes = [2.0, 1.0, 1.0]\ncenter = [-2.05, 0.0, 0.0]\n"
+                           "[[capsule]]\nshape = \"ellipsoid\"\naxes = [2.0, 1.0, 1.0]\n";
+  EXPECT_NO_THROW(build_text(pair + "center = [2.05, 0.0, 0.0]\n"));  // 0.1 a apart along x
+  EXPECT_NE(build_error(pair + "center = [1.85, 0.0, 0.0]\n").find("capsule[0] and capsule[1] overlap at the start: their "
+                                                                   "centres are 3.9 a apart and their surfaces overlap by about 0.1 a"),
+            std::string::npos);
+  // Side by side in y, 2.1 a apart: separate although they would overlap end to end.
+  EXPECT_NO_THROW(build_text("[[capsule]]\nshape = \"ellipsoid\"\naxes = [2.0, 1.0, 1.0]\ncenter = [0.0, -1.05, 0.0]\n"
+                             "[[capsule]]\nshape = \"ellipsoid\"\naxes = [2.0, 1.0, 1.0]\ncenter = [0.0, 1.05, 0.0]\n"));
+  // Red cells: refused on the same centre, a stacked pair 1 a apart is not.
+  const std::string cells = "[[capsule]]\nshape = \"biconcave\"\ncenter = [0.0, 0.0, 0.0]\n[[capsule]]\nshape = \"biconcave\"\n";
+  EXPECT_NE(build_error(cells + "center = [0.0, 0.0, 0.0]\n").find("they have the same centre"), std::string::npos);
+  EXPECT_NO_THROW(build_text(cells + "center = [0.0, 1.0, 0.0]\n"));
 }
 
 TEST(Build, DtLongerThanTheRunIsRejected) {

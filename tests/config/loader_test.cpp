@@ -84,7 +84,8 @@ TEST(LoaderErrors, OutOfRangeShowsValueAndAllowedRange) {
   expect_contains(error_of("[grid]\ncells = [64, 4, 64]\n"), {"grid.cells = [64, 4, 64]", "8 <= x <= 4096"});
   expect_contains(error_of("[[capsule]]\nlevel = 9\n"), {"capsule[0].level = 9", "0 <= x <= 7"});
   expect_contains(error_of("[time]\nt_end = nan\n"), {"time.t_end", "must be > 0"});
-  expect_contains(error_of("[domain]\nsize = [10, inf, 10]\n"), {"domain.size", "must be > 0"});
+  expect_contains(error_of("[domain]\nsize = [10, inf, 10]\n"), {"domain.size", "must be 0.01 <= x <= 10000"});
+  expect_contains(error_of("[domain]\nsize = [1e-300, 10, 10]\n"), {"domain.size", "must be 0.01 <= x <= 10000"});
 }
 
 TEST(LoaderErrors, BadChoiceListsTheChoices) {

@@ -69,7 +69,7 @@ TEST(Suspension, RefusesWhatItCannotDo) {
             std::string::npos);
   EXPECT_NE(message("[domain]\nsize = [6.0, 4.0, 6.0]\n[grid]\ncells = [24, 32, 24]\n[suspension]\nvolume_fraction = 0.6\n"
                     "[[capsule]]\nshape = \"biconcave\"\n")
-                .find("reached scale"),
+                .find("lower suspension.count or suspension.volume_fraction"),
             std::string::npos);
   EXPECT_NE(message("[suspension]\ncount = 2\nvolume_fraction = 0.1\n[[capsule]]\n").find("not both"), std::string::npos);
 }

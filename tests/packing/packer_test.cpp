@@ -113,15 +113,25 @@ TEST(Packer, SpheresAndEllipsoidsToo) {
 }
 
 TEST(Packer, AnImpossibleTargetIsRefusedSayingWhatWasReached) {
-  // 60 % of red cells: jams near a third; the message says how far it got.
+  // 60 % of red cells: beyond what the bounding bodies can reach; refused at
+  // once (no sweeps), saying how many could fit.
   const auto req = rbc_request(21, {6, 4, 6});
   try {
     pack(req);
     FAIL() << "60 % was packed";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("cannot pack 21 capsules"), std::string::npos) << m;
-    EXPECT_NE(m.find("reached scale"), std::string::npos) << m;
+    EXPECT_NE(m.find("21 capsules cannot be packed"), std::string::npos) << m;
+    EXPECT_NE(m.find("at most 12 capsules"), std::string::npos) << m;
+  }
+  // Possible but not within the sweeps allowed: the message says how far it got.
+  auto slow = rbc_request(74, {16, 4, 16});
+  slow.max_sweeps = 20;
+  try {
+    pack(slow);
+    FAIL() << "30 % packed in 20 sweeps";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("reached scale"), std::string::npos) << e.what();
   }
   // A box too thin for the cell at any orientation, and one shorter than a cell.
   EXPECT_THROW(pack(rbc_request(1, {8, 1.4, 8})), ConfigError);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "capsflow/config/start_overlap.hpp"
 #include "capsflow/config/suspension.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/core/rotation.hpp"
@@ -183,6 +184,8 @@ void check_cross_keys(const Config& cfg) {
           "walls are at y = +-{} (domain.size[1] / 2)",
           origin("capsule", "center", static_cast<int>(i)), i, format_real(y), format_real(r), format_real(half_ly)));
   }
+  for (const auto& o : start_overlaps(cfg))
+    problems.push_back(fmt::format("{}: {}", origin("capsule", "center", static_cast<int>(o.b)), o.what));
   if (problems.empty()) return;
   std::string msg = fmt::format("{} problem{} in {}:", problems.size(), problems.size() == 1 ? "" : "s",
                                 cfg.resolved.source);

@@ -339,7 +339,10 @@ void apply_override(toml::table& root, const std::string& text, Origins& origins
                                   "e.g. --set grid.cells=[96,96,96] or --set capsule[0].G=0.2",
                                   text));
   const SectionSpec* spec = find_section(path->section);
-  if (spec && spec->is_array != path->index.has_value())
+  // Said here: validation would blame an unknown section on the file (it has no line of it).
+  if (!spec)
+    throw ConfigError(fmt::format("--set {}: unknown section [{}]{}", text, path->section, unknown_section_hint(path->section)));
+  if (spec->is_array != path->index.has_value())
     throw ConfigError(spec->is_array
                           ? fmt::format("--set {}: [[{}]] is a list; name the item, e.g. {}[0].{}", text,
                                         spec->name, spec->name, path->key)

@@ -48,8 +48,10 @@ std::vector<SectionSpec> make_schema() {
                "The fluid box, periodic in x and z, bounded by walls at y = -Ly/2 and y = +Ly/2 that move "
                "with velocities -Ly/2 and +Ly/2 along x (unit shear rate).",
                {{"size", Kind::real3, "a", "Box lengths Lx, Ly, Lz.", Value{Real3{10.0, 10.0, 10.0}},
-                 positive(), {}, std::nullopt, false, "",
-                 "The box is centred on the origin: x in [-Lx/2, Lx/2), y in [-Ly/2, Ly/2], z in [-Lz/2, Lz/2)."}}});
+                 closed(0.01, 1e4), {}, std::nullopt, false, "",
+                 "The box is centred on the origin: x in [-Lx/2, Lx/2), y in [-Ly/2, Ly/2], z in [-Lz/2, Lz/2). "
+                 "Bounded so that the solver's numbers stay far from underflow and overflow (lengths are in "
+                 "capsule radii: 1e-300 or 1e300 is a typing error, not a case)."}}});
 
   s.push_back({"grid", false, "The staggered (MAC) fluid grid.",
                {{"cells", Kind::integer3, "", "Cells Nx, Ny, Nz along x, y, z (any size, not only powers of two).",

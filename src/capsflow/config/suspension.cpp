@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <numbers>
-
+#include <chrono>
 #include <cmath>
+#include <functional>
+#include <iostream>
+#include <numbers>
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/mesh/shapes.hpp"
@@ -49,6 +51,21 @@ const Table& capsule_template(const ResolvedConfig& r, const std::string& where)
   return t;
 }
 
+// A packing can take minutes: after the first 2 s, a line on stderr every
+// 2 s says how far it has got (the scale grows to 1, the full size).
+std::function<void(long, double)> packing_progress(int count) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  auto next = start + std::chrono::seconds(2);
+  return [=](long sweep, double scale) mutable {
+    const auto now = clock::now();
+    if (now < next) return;
+    next = now + std::chrono::seconds(2);
+    std::cerr << fmt::format("packing {} capsules: sweep {}, at {:.3f} of their full size ({:.0f} s)\n", count, sweep, scale,
+                             std::chrono::duration<double>(now - start).count());
+  };
+}
+
 }  // namespace
 
 ResolvedConfig expand_suspension(const ResolvedConfig& r) {
@@ -85,6 +102,7 @@ ResolvedConfig expand_suspension(const ResolvedConfig& r) {
   } else {
     req.count = static_cast<int>(count);
   }
+  req.progress = packing_progress(req.count);
   const packing::PackingResult packed = packing::pack(req);
 
   ResolvedConfig out = r;

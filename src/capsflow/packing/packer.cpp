@@ -117,6 +117,7 @@ class Packer {
       grow();
       history.push_back(s_);
       ++sweep;
+      if (req_.progress && sweep % 100 == 0) req_.progress(sweep, s_);
       // Jammed: the last 500 sweeps grew the scale by less than 1/1000 of what is missing.
       constexpr long window = 500;
       if (s_ < 1.0 && sweep > window && s_ - history[static_cast<std::size_t>(sweep - 1 - window)] < 1e-3 * (1.0 - s_))
@@ -161,6 +162,27 @@ class Packer {
           "[suspension]: no capsule fits between the walls: Ly / 2 - wall_gap = {:.4g} a, and the capsule is {:.4g} a "
           "thick at its thinnest (half-width)",
           geo_.wall_room(), thinnest));
+    check_reachable();
+  }
+
+  // Refused at once rather than after minutes of sweeps: the bounding bodies
+  // of a random packing jam near 60 % of the box, which for red cells with
+  // min_gap = 0.1 is 35 % of cell volume (measured: 60 % asked in 16 x 4 x 16
+  // jammed at 35 %; 30 % takes 2600 sweeps).
+  void check_reachable() const {
+    constexpr double reachable = 0.58;  // bounding-body fraction of the box
+    const Vec3& e = geo_.bounding_axes();
+    const double body = 4.0 / 3.0 * std::numbers::pi * e.x * e.y * e.z, box = req_.box.x * req_.box.y * req_.box.z;
+    const double fraction = req_.count * body / box;
+    if (fraction <= reachable) return;
+    const int most = static_cast<int>(reachable * box / body);
+    throw ConfigError(fmt::format(
+        "[suspension]: {} capsules cannot be packed: with min_gap = {} each needs a bounding body of {:.3g} a^3, and {} "
+        "of them would fill {:.0f} % of the box, more than the {:.0f} % a random packing reaches (volume fraction {:.4f} "
+        "asked, about {:.4f} reachable, at most {} capsules); lower suspension.count or suspension.volume_fraction, "
+        "enlarge domain.size, or lower suspension.min_gap",
+        req_.count, req_.min_gap, body, req_.count, 100 * fraction, 100 * reachable, volume_fraction(req_),
+        volume_fraction(req_) * most / req_.count, most));
   }
 
   Placement random_placement(double s) {

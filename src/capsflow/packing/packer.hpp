@@ -26,6 +26,7 @@
 // wall_gap from the walls, and two capsules at least min_gap from each
 // other. Periodic images in x and z are included.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,8 @@ struct PackingRequest {
   double wall_gap = 0.3;   // least membrane-wall distance [a]
   std::uint64_t seed = 1;
   long max_sweeps = 20000;
+  // Called every 100 sweeps with the sweep and the scale reached (1 = full size), if set.
+  std::function<void(long sweep, double scale)> progress;
 };
 
 struct Placement {

@@ -1,0 +1,29 @@
+#pragma once
+// A capsule that grows longer than its periodic box during the run (a soft
+// capsule at large G stretches along the flow) meets its own image through
+// the periodic boundary, and the kernel spreads its forces on top of it. At
+// every output row each capsule's extent along x and z (of its control
+// points, which bound the limit surface) is compared with the box; a capsule
+// within the width 4 h of the two kernels of its own image is logged once,
+// and again only after it has shrunk back.
+#include <array>
+#include <vector>
+
+#include "capsflow/config/config.hpp"
+#include "capsflow/io/run_log.hpp"
+#include "capsflow/sim/capsule.hpp"
+
+namespace capsflow::app {
+
+class ImageWatch {
+ public:
+  ImageWatch(const config::Config& cfg, io::RunLog& log);
+  void check(long step, double t, const std::vector<sim::Capsule>& capsules);
+
+ private:
+  config::Real3 box_{}, kernels_{};  // box lengths and 4 h per axis [a]
+  io::RunLog& log_;
+  std::vector<std::array<bool, 2>> near_;  // per capsule, x and z: warned and not recovered
+};
+
+}  // namespace capsflow::app
