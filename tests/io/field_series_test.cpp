@@ -113,15 +113,17 @@ TEST_F(FieldSeriesTest, VolumeRoundTripAndXdmf) {
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << "temporary file left: " << e.path();
 }
 
-TEST_F(FieldSeriesTest, PlaneIsA2DMesh) {
+// ParaView's XDMF (xdmf2) reader does not read the vectors of a 2DCoRectMesh:
+// the plane is written as a 3-D mesh one layer thick (both readers load it).
+TEST_F(FieldSeriesTest, PlaneIsAOneLayer3DMesh) {
   FieldSeries series(dir);
   series.write(5, 0.25, plane());
   const std::string text = read(series.xdmf_path());
   EXPECT_EQ(check_xdmf(dir, text), 2);
-  EXPECT_NE(text.find("TopologyType=\"2DCoRectMesh\" Dimensions=\"3 4\""), std::string::npos) << text;
-  EXPECT_NE(text.find("GeometryType=\"ORIGIN_DXDY\""), std::string::npos);
-  EXPECT_EQ(read_h5_dataset(dir / "fields/step_000005.h5", "/velocity").dims, (std::vector<std::size_t>{3, 4, 3}));
-  EXPECT_FALSE(h5_dataset_exists(dir / "fields/step_000005.h5", "/z"));
+  EXPECT_NE(text.find("TopologyType=\"3DCoRectMesh\" Dimensions=\"1 3 4\""), std::string::npos) << text;
+  EXPECT_EQ(text.find("2DCoRectMesh"), std::string::npos) << text;
+  EXPECT_EQ(read_h5_dataset(dir / "fields/step_000005.h5", "/velocity").dims, (std::vector<std::size_t>{1, 3, 4, 3}));
+  EXPECT_EQ(read_h5_dataset(dir / "fields/step_000005.h5", "/z").dims, (std::vector<std::size_t>{1}));
 }
 
 TEST_F(FieldSeriesTest, WrongLengthsAreIoErrors) {

@@ -5,8 +5,10 @@
 # no longer drawing RUN/plots/timeseries.png at the end.
 set(TOOLS_RUN ${CMAKE_CURRENT_BINARY_DIR}/tiny_run)
 set(TOOLS_PY /usr/bin/python3)
+# (Removed first rather than replaced with --force: a run left by a capsflow
+# before the .capsflow-run marker is not one --force may replace.)
 add_test(NAME tools.tiny_run
-  COMMAND capsflow run --out ${TOOLS_RUN} --force --threads 1
+  COMMAND sh -c "rm -rf \"$1\" && shift && exec \"$@\"" sh ${TOOLS_RUN} $<TARGET_FILE:capsflow> run --out ${TOOLS_RUN} --threads 1
     --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=2
     --set time.dt=0.01 --set time.t_end=0.4 --set output.every=2 --set output.membranes_every=10
     --set output.fields_every=20 --set output.membranes_refine=1 --set checkpoint.minutes=0)
@@ -14,7 +16,8 @@ set_tests_properties(tools.tiny_run PROPERTIES FIXTURES_SETUP tools_run LABELS i
 # The same with volume snapshots of the fluid, 10 steps.
 set(TOOLS_VOLUME_RUN ${CMAKE_CURRENT_BINARY_DIR}/tiny_volume_run)
 add_test(NAME tools.tiny_volume_run
-  COMMAND capsflow run --out ${TOOLS_VOLUME_RUN} --force --threads 1 --no-plots
+  COMMAND sh -c "rm -rf \"$1\" && shift && exec \"$@\"" sh ${TOOLS_VOLUME_RUN} $<TARGET_FILE:capsflow> run --out ${TOOLS_VOLUME_RUN}
+    --threads 1 --no-plots
     --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=2
     --set time.dt=0.01 --set time.t_end=0.1 --set output.every=2 --set output.membranes_every=5
     --set output.fields_every=5 --set output.fields=\"volume\" --set checkpoint.minutes=0)
@@ -50,3 +53,16 @@ check_png(tools.plot_streamlines_volume ${O}/stream_v.png ${TOOLS_PY} ${T}/plot_
 add_test(NAME tools.check_xdmf COMMAND ${TOOLS_PY} ${T}/check_xdmf.py ${TOOLS_RUN})
 add_test(NAME tools.check_xdmf_volume COMMAND ${TOOLS_PY} ${T}/check_xdmf.py ${TOOLS_VOLUME_RUN})
 set_tests_properties(tools.check_xdmf tools.check_xdmf_volume PROPERTIES FIXTURES_REQUIRED tools_run LABELS integration)
+# The same files opened by ParaView itself, with both its XDMF readers (xdmf2
+# and Xdmf3): every declared array must load (tools/check_paraview.py).
+# Catches: files that parse but that the real client cannot read, such as the
+# vectors of a 2-D plane in the xdmf2 reader. Only where ParaView is installed
+# (Debian's paraview and python3-paraview); skipped without it.
+find_program(CAPSFLOW_PVBATCH pvbatch)
+if(CAPSFLOW_PVBATCH)
+  add_test(NAME tools.paraview COMMAND ${CAPSFLOW_PVBATCH} ${T}/check_paraview.py ${TOOLS_RUN})
+  add_test(NAME tools.paraview_volume COMMAND ${CAPSFLOW_PVBATCH} ${T}/check_paraview.py ${TOOLS_VOLUME_RUN})
+  set_tests_properties(tools.paraview tools.paraview_volume PROPERTIES FIXTURES_REQUIRED tools_run LABELS integration)
+else()
+  message(STATUS "pvbatch not found: the ParaView reader tests (tools.paraview*) are not added")
+endif()

@@ -53,6 +53,17 @@ std::string dims_text(const std::vector<std::size_t>& shape, std::size_t compone
   return s;
 }
 
+// A plane becomes a volume one cell thick: ParaView's XDMF (xdmf2) reader
+// cannot read the vectors of a 2DCoRectMesh (measured with 5.11: "Can't Read
+// Dataset .../velocity"), and both readers load a one-layer 3DCoRectMesh.
+FieldSnapshot as_volume(const FieldSnapshot& f) {
+  if (f.shape.size() != 2) return f;
+  FieldSnapshot v = f;
+  v.shape.insert(v.shape.begin(), 1);
+  if (!(v.spacing[2] > 0)) v.spacing[2] = v.spacing[0];  // one layer: any positive thickness
+  return v;
+}
+
 }  // namespace
 
 std::size_t FieldSnapshot::samples() const {
@@ -71,9 +82,10 @@ FieldSeries::FieldSeries(fs::path run_dir, long keep_up_to_step) : dir_(std::mov
   }
 }
 
-void FieldSeries::write(long step, double t, const FieldSnapshot& f) {
-  const bool volume = f.shape.size() == 3;
-  if (f.shape.size() != 2 && !volume) throw IoError("field snapshot: shape must have 2 or 3 dimensions");
+void FieldSeries::write(long step, double t, const FieldSnapshot& snapshot) {
+  if (snapshot.shape.size() != 2 && snapshot.shape.size() != 3) throw IoError("field snapshot: shape must have 2 or 3 dimensions");
+  const bool plane = snapshot.shape.size() == 2;
+  const FieldSnapshot f = as_volume(snapshot);
   const std::size_t n = f.samples();
   const std::string file = fmt::format("fields/step_{:06d}.h5", step);
   H5Writer h5(dir_ / file);
@@ -81,13 +93,13 @@ void FieldSeries::write(long step, double t, const FieldSnapshot& f) {
   h5.attribute("step", static_cast<double>(step));
   // Sample coordinates along each axis, for readers other than ParaView.
   const std::size_t nx = f.shape.back(), ny = f.shape[f.shape.size() - 2];
-  for (int d = 0; d < (volume ? 3 : 2); ++d) {
+  for (int d = 0; d < 3; ++d) {
     const std::size_t count = d == 0 ? nx : d == 1 ? ny : f.shape[0];
     std::vector<double> axis(count);
     for (std::size_t i = 0; i < count; ++i) axis[i] = f.origin[d] + static_cast<double>(i) * f.spacing[d];
     h5.write(std::string("/") + "xyz"[d], axis.data(), count, 1);
   }
-  if (!volume) h5.attribute("z", f.origin[2]);
+  if (plane) h5.attribute("z", f.origin[2]);
   const auto item = [&](const std::string& name, std::size_t components) {
     return fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/{}</DataItem>",
                        dims_text(f.shape, components), file, name);
@@ -96,18 +108,9 @@ void FieldSeries::write(long step, double t, const FieldSnapshot& f) {
   const auto xml3 = [](double z, double y, double x) {
     return fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.17g} {:.17g} {:.17g}</DataItem>", z, y, x);
   };
-  const auto xml2 = [](double y, double x) {
-    return fmt::format("<DataItem Dimensions=\"2\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.17g} {:.17g}</DataItem>", y, x);
-  };
-  if (volume) {
-    grid += fmt::format("    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{}\"/>\n", dims_text(f.shape, 1));
-    grid += fmt::format("    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n     {}\n     {}\n    </Geometry>\n",
-                        xml3(f.origin[2], f.origin[1], f.origin[0]), xml3(f.spacing[2], f.spacing[1], f.spacing[0]));
-  } else {
-    grid += fmt::format("    <Topology TopologyType=\"2DCoRectMesh\" Dimensions=\"{}\"/>\n", dims_text(f.shape, 1));
-    grid += fmt::format("    <Geometry GeometryType=\"ORIGIN_DXDY\">\n     {}\n     {}\n    </Geometry>\n",
-                        xml2(f.origin[1], f.origin[0]), xml2(f.spacing[1], f.spacing[0]));
-  }
+  grid += fmt::format("    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{}\"/>\n", dims_text(f.shape, 1));
+  grid += fmt::format("    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n     {}\n     {}\n    </Geometry>\n",
+                      xml3(f.origin[2], f.origin[1], f.origin[0]), xml3(f.spacing[2], f.spacing[1], f.spacing[0]));
   std::vector<std::size_t> vector_dims = f.shape;
   vector_dims.push_back(3);
   for (const auto& [name, values] : f.scalars) {

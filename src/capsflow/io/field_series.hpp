@@ -6,10 +6,10 @@
 // that it always describes complete files only (as io::MembraneSeries).
 //
 // Layout (x fastest, as XDMF's CoRectMesh wants): a volume has shape
-// (Nz, Ny, Nx), a plane (Ny, Nx); a vector field has a trailing dimension 3
-// (components x, y, z). The geometry is a 3DCoRectMesh (ORIGIN_DXDYDZ) or a
-// 2DCoRectMesh (ORIGIN_DXDY, the plane z = 0 in ParaView) whose nodes are the
-// cell centres, so the attributes are node-centred on it.
+// (Nz, Ny, Nx); a snapshot of a plane, given as (Ny, Nx), is written as a
+// volume one node thick, (1, Ny, Nx); a vector field has a trailing dimension
+// 3 (components x, y, z). The geometry is a 3DCoRectMesh (ORIGIN_DXDYDZ)
+// whose nodes are the cell centres, so the attributes are node-centred on it.
 #include <array>
 #include <filesystem>
 #include <string>
