@@ -30,6 +30,7 @@ add_dependencies(test_cli capsflow)
 capsflow_test(test_bifurcate_bisection LABEL unit SOURCES apps/bifurcate_bisection_test.cpp LIBS capsflow_app)
 capsflow_test(test_campaign LABEL unit SOURCES apps/campaign_test.cpp LIBS capsflow_app)
 capsflow_test(test_quality_watch LABEL unit SOURCES apps/quality_watch_test.cpp LIBS capsflow_app)
+capsflow_test(test_image_watch LABEL unit SOURCES apps/image_watch_test.cpp LIBS capsflow_app)
 capsflow_test(test_campaign_cli LABEL integration SOURCES apps/campaign_cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_campaign_cli capsflow)
 
@@ -56,6 +57,7 @@ capsflow_test(test_rbc_motion LABEL slow SOURCES sim/rbc_motion_test.cpp LIBS ca
 capsflow_test(test_rbc_regime LABEL unit SOURCES sim/rbc_regime_test.cpp LIBS capsflow_sim)
 capsflow_test(test_membrane_series LABEL unit SOURCES io/membrane_series_test.cpp LIBS capsflow_io)
 capsflow_test(test_checkpoint LABEL unit SOURCES io/checkpoint_test.cpp LIBS capsflow_io)
+capsflow_test(test_write_check LABEL unit SOURCES io/write_check_test.cpp LIBS capsflow_io)
 capsflow_test(test_indicator LABEL unit SOURCES sim/indicator_test.cpp LIBS capsflow_sim)
 capsflow_test(test_field_series LABEL unit SOURCES io/field_series_test.cpp LIBS capsflow_io)
 capsflow_test(test_field_output LABEL unit SOURCES sim/field_output_test.cpp LIBS capsflow_sim)
@@ -63,6 +65,10 @@ capsflow_test(test_blow_up LABEL unit SOURCES sim/blow_up_test.cpp LIBS capsflow
 capsflow_test(test_element_strain LABEL unit SOURCES membrane/element_strain_test.cpp LIBS capsflow_membrane)
 capsflow_test(test_stop_and_kill LABEL integration SOURCES apps/stop_and_kill_test.cpp LIBS capsflow_io)
 add_dependencies(test_stop_and_kill capsflow)
+capsflow_test(test_write_failure LABEL integration SOURCES apps/write_failure_test.cpp LIBS capsflow_io)
+add_dependencies(test_write_failure capsflow)
+capsflow_test(test_run_directory_guard LABEL integration SOURCES apps/run_directory_guard_test.cpp LIBS capsflow_io)
+add_dependencies(test_run_directory_guard capsflow)
 # The restart and kill tests also carry the label `restart` (for the sanitizer preset); after the
 # discovered tests of test_cli and test_stop_and_kill, which must come first.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/restart_labels.cmake)
