@@ -157,6 +157,27 @@ TEST_F(RunDirectoryTest, ForceOverAReadOnlyRunRefusesAndKeepsItWhole) {
   EXPECT_EQ(entries(), 1u) << "a half-made directory left behind";
 }
 
+// A run written before the marker existed (plan, config, log whose first line is capsflow's
+// version line) is replaced, so that `make demo` over an old runs/demo works; one that also
+// holds a foreign file is still refused. Catches: old runs blocking --force for ever, and the
+// old-run rule letting --force delete a user's file.
+TEST_F(RunDirectoryTest, ForceReplacesAnUnmarkedOldRunButNothingForeign) {
+  const auto old_run = [&](const fs::path& d) {
+    fs::create_directories(d);
+    std::ofstream(d / "plan.txt") << "plan\n";
+    std::ofstream(d / "config.toml") << "[grid]\n";
+    std::ofstream(d / "log.txt") << "2026-12-17T15:17:51Z  capsflow 0.1.0 (git 95e6628d15e0), GCC 12.2.0\n";
+    std::ofstream(d / "capsules.csv") << "t\n";
+  };
+  old_run(root / "old");
+  EXPECT_NO_THROW(RunDirectory::create(root / "old", "x = 1\n", true));
+  EXPECT_FALSE(fs::exists(root / "old" / "capsules.csv"));
+  old_run(root / "old_with_notes");
+  std::ofstream(root / "old_with_notes" / "notes.md") << "mine\n";
+  EXPECT_THROW(RunDirectory::create(root / "old_with_notes", "x = 1\n", true), IoError);
+  EXPECT_TRUE(fs::exists(root / "old_with_notes" / "notes.md"));
+}
+
 TEST_F(RunDirectoryTest, ForceNeverDeletesSomethingElse) {
   fs::create_directories(root / "precious");
   std::ofstream(root / "precious" / "thesis.tex") << "...";

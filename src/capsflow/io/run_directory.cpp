@@ -53,6 +53,17 @@ std::vector<std::string> entries_of(const fs::path& dir) {
   return names;
 }
 
+// A run directory written before the marker existed (2026-12-17): capsflow's plan, resolved
+// configuration and log, whose first line is capsflow's version line. Replaced only if it also holds
+// nothing but capsflow's files (below), so that `make demo` over an old runs/demo still works.
+bool is_unmarked_old_run(const fs::path& dir) {
+  if (!fs::exists(dir / "plan.txt") || !fs::exists(dir / "config.toml")) return false;
+  std::ifstream log(dir / "log.txt");
+  std::string first;
+  std::getline(log, first);
+  return first.find("Z  capsflow ") != std::string::npos;  // "<UTC time>  capsflow <version> ..."
+}
+
 // What --force may replace: a directory capsflow made (its marker), that no
 // other process is writing (its lock, held from here until it is deleted),
 // holding only capsflow's own files, all of which this process can delete
@@ -62,7 +73,7 @@ std::shared_ptr<RunLock> check_replaceable(const fs::path& target, const fs::pat
   const std::string refuse = "refusing to replace it even with --force";
   if (!fs::is_directory(target))
     throw IoError(fmt::format("'{}' exists and is not a directory; {}: choose another --out", shown.string(), refuse));
-  if (!has_run_marker(target))
+  if (!has_run_marker(target) && !is_unmarked_old_run(target))
     throw IoError(fmt::format("'{}' was not made by capsflow (it has no {} file) and holds {}; {}: choose another --out",
                               shown.string(), run_marker_name, listed(entries_of(target)), refuse));
   if (const auto dir = undeletable_directory(target))
