@@ -21,7 +21,7 @@ namespace {
 config::Config suspension_case(int cells) {
   return config::build(config::load_string(
       fmt::format("[domain]\nsize = [16.0, 4.0, 16.0]\n[grid]\ncells = [128, 32, 128]\n[flow]\nRe = 0.001\n"
-                  "[time]\nt_end = 1000.0\n[repulsion]\nstrength = 30.0\nrange = 0.25\n"
+                  "[time]\nt_end = 1000.0\n[repulsion]\nstrength = 10.0\nrange = 0.25\n"
                   "[suspension]\ncount = {}\nseed = 1\nmin_gap = 0.2\nwall_gap = 0.26\n"
                   "[[capsule]]\nshape = \"biconcave\"\nlevel = 3\nlaw = \"skalak\"\narea_dilation = 10.0\nG = 0.1\nbending = 0.01\n",
                   cells),

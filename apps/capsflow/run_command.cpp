@@ -197,6 +197,10 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
   if (s.repulsion().active())
     log.write(fmt::format("contact repulsion: strength {:.3g}, range {:.3g} a between membranes, {:.3g} a from the kernel's wall layer",
                           cfg.repulsion.strength, s.repulsion().range(), s.repulsion().wall_range()));
+  log.write(fmt::format("corrections: volume {}; membranes kept {:.3g} a apart, control points {:.3g} a off the kernel's wall "
+                        "layer ({} sweeps; 0: off)",
+                        cfg.correction.volume ? "restored every step" : "off", s.separation().min_gap(),
+                        s.separation().wall_gap(), cfg.correction.sweeps));
   if (cfg.flow.Re > 0)
     log.write(fmt::format("Navier-Stokes viscous terms: {} (solver.viscous_scheme; dt / (Re h^2) = {:.3g})",
                           s.implicitness() == 1.0 ? "backward Euler" : "Crank-Nicolson", s.dt() / (cfg.flow.Re * e.dx * e.dx)));
