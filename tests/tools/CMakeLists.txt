@@ -38,6 +38,8 @@ set_tests_properties(tools.run_draws_timeseries PROPERTIES FIXTURES_REQUIRED too
 check_png(tools.plot_timeseries ${O}/timeseries.png ${TOOLS_PY} ${T}/plot_timeseries.py ${TOOLS_RUN} ${TOOLS_RUN}/capsules.csv
   --label first --label second --reference ${CMAKE_CURRENT_BINARY_DIR}/reference.csv:literature --out ${O}/timeseries.png)
 check_png(tools.plot_capsules ${TOOLS_RUN}/plots/deformation.png ${TOOLS_PY} ${T}/plot_capsules.py ${TOOLS_RUN})
+check_png(tools.plot_mesh_health ${O}/mesh_health.png ${TOOLS_PY} ${T}/plot_mesh_health.py ${TOOLS_RUN} ${TOOLS_RUN}
+  --label first --label second --out ${O}/mesh_health.png)
 check_png(tools.plot_shapes_curvature ${O}/shapes_h.png ${TOOLS_PY} ${T}/plot_shapes.py ${TOOLS_RUN} --out ${O}/shapes_h.png)
 check_png(tools.plot_shapes_force ${O}/shapes_f.png ${TOOLS_PY} ${T}/plot_shapes.py ${TOOLS_RUN} --step 20 --color force_magnitude
   --out ${O}/shapes_f.png)

@@ -1,0 +1,69 @@
+#!/usr/bin/python3
+"""Mesh health of a suspension against time: over all cells at each output row, the smallest
+control-triangle angle, the largest curvature, the largest tension and the largest volume change,
+several runs overlaid (docs/suspension.md, "Runs of the 74-cell case").
+
+Usage:
+  /usr/bin/python3 tools/plot_mesh_health.py RUN [RUN ...] [--label NAME ...] [--out PNG]
+
+Each RUN is a run directory (its capsules.csv is read: columns min_angle, max_curvature,
+max_tension and volume, docs/output.md). --label names the runs in the legend (default: the
+directory's name). Output: --out, default RUN/plots/mesh_health.png of the first run.
+Uses Debian's python3-numpy and python3-matplotlib (Agg backend, no display).
+"""
+import argparse
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def worst_per_row(csv):
+    """Per output time: min angle [deg], max curvature [1/a], max tension [G_s], max |dV/V0| [%]."""
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    t = d["t"]
+    times = np.unique(t)
+    v0 = {}
+    for c, v, tt in zip(d["capsule"], d["volume"], t):
+        if c not in v0:
+            v0[c] = v
+    dv = np.array([abs(v / v0[c] - 1.0) for c, v in zip(d["capsule"], d["volume"])])
+    rows = []
+    for time in times:
+        m = t == time
+        rows.append((np.degrees(d["min_angle"][m].min()), d["max_curvature"][m].max(), d["max_tension"][m].max(),
+                     100.0 * dv[m].max()))
+    return times, np.array(rows)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("runs", nargs="+", help="run directories")
+    p.add_argument("--label", action="append", default=[], help="legend name of each run, in order")
+    p.add_argument("--out", help="PNG to write (default RUN/plots/mesh_health.png)")
+    a = p.parse_args()
+    fig, ax = plt.subplots(1, 4, figsize=(16, 3.6))
+    titles = ["smallest triangle angle [deg]", "largest |curvature| [1/a]", "largest tension [G_s]",
+              "largest |volume change| [%]"]
+    for k, run in enumerate(a.runs):
+        t, w = worst_per_row(os.path.join(run, "capsules.csv"))
+        label = a.label[k] if k < len(a.label) else os.path.basename(os.path.normpath(run))
+        for j in range(4):
+            ax[j].plot(t, w[:, j], lw=1, label=label)
+    for j in range(4):
+        ax[j].set_title(titles[j], fontsize=10)
+        ax[j].set_xlabel("shear-rate time")
+        ax[j].grid(alpha=0.3)
+    ax[0].legend(fontsize=8)
+    fig.tight_layout()
+    out = a.out or os.path.join(a.runs[0], "plots", "mesh_health.png")
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    fig.savefig(out, dpi=110)
+    print(out)
+
+
+if __name__ == "__main__":
+    main()
