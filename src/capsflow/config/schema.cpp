@@ -243,7 +243,7 @@ std::vector<SectionSpec> make_schema() {
          Value{std::string("barycentre")}, {}, {"barycentre", "three_point", "six_point"}, std::nullopt, false, "",
          "One point per element gives the strain 3 conditions per element for the 12 control points its patch "
          "depends on; modes of the control mesh that leave the strain at the barycentres nearly unchanged cost "
-         "nearly no energy (docs/suspension.md, \"Mesh health\"). More points cost proportionally more."},
+         "nearly no energy. Three points did not keep the red-cell meshes healthier (docs/suspension.md, \"Runs of the 74-cell case\"); more points cost proportionally more."},
         {"law", Kind::choice, "", "In-plane constitutive law.", Value{std::string("neo_hookean")}, {},
          {"neo_hookean", "skalak", "shell"}, std::nullopt, false, "",
          "shell: the paper's 3-D neo-Hookean thin shell integrated through the thickness (its mid-surface part is "
