@@ -117,16 +117,18 @@ TEST(SuspensionRun, DiluteCellsKeepTheirVolumes) {
 }
 
 // The dense stress case (examples/suspension_stress.toml: 18 red cells at 29.5 % in an 8 x 4 x 8
-// box) past shear-rate time 7.34, where the contact check with the nearest sample's tangent plane
+// box) past shear-rate time 8.28, where the contact check with the nearest sample's tangent plane
 // as the gap reported an overlap of two cells whose control meshes were 0.38 a apart and stopped
-// the run. Catches: a gap measure that the rim of a coarse cell fools again, a separation or
-// volume correction that breaks a dense run.
+// the run (7.34 without the corrections). Catches: a gap measure that the rim of a coarse cell
+// fools again (checked by hand: SurfaceSamples::tangent_gap reverted to the nearest sample's plane
+// fails this test at 8.28; to t = 7.5 it did not), a separation or volume correction that breaks
+// a dense run.
 TEST(SuspensionRun, DenseStressCasePassesItsOldFalseOverlap) {
   const fs::path dir = fs::temp_directory_path() / ("capsflow_stress_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const std::string example = (fs::path(CAPSFLOW_SOURCE_DIR) / "examples" / "suspension_stress.toml").string();
   std::string out;
-  ASSERT_EQ(capsflow("run " + example + " --threads 1 --no-plots --set time.t_end=7.5 --set output.membranes_every=0 --out " +
+  ASSERT_EQ(capsflow("run " + example + " --threads 1 --no-plots --set time.t_end=9 --set output.membranes_every=0 --out " +
                          (dir / "on").string(),
                      &out),
             0)
