@@ -118,7 +118,9 @@ bool Separation::wanted_displacement(const Capsule& cap, int a) {
     std::fill(dp.begin(), dp.end(), Vec3{});
     for (const Neighbour& nb : neighbours_[a]) {
       const SurfaceSamples& other = samples_[nb.b];
-      const double reach = min_gap_ + other.bin;  // the nearest sample may lie up to a bin beside the foot
+      // A point within min_gap of the surface has a sample within min_gap plus the covering radius
+      // (about a sample spacing, half a bin): no need to search farther (it is the hot loop).
+      const double reach = min_gap_ + 0.5 * other.bin;
       for (std::size_t q = 0; q < mine.x.size(); ++q) {
         double d = 0;
         const int r = other.tangent_gap(mine.x[q] - nb.shift, min_gap_, reach, d);  // in b's unshifted frame
