@@ -87,6 +87,11 @@ int dispatch(int argc, const char* const* argv) {
   run->add_flag("-f,--force", run_opt.force, "Replace an existing run directory of the same name");
   bool no_plots = false;
   run->add_flag("--no-plots", no_plots, "Do not draw RUN/plots/ at the end");
+  std::string from;
+  run->add_option("--from", from,
+                  "Start from the state of another run: a checkpoint file or a run directory (its newest checkpoint); "
+                  "the configuration may change its time step, corrections, contact and output settings")
+      ->type_name("CHECKPOINT|RUN_DIR");
   run->add_flag("-n,--dry-run", run_opt.dry_run,
                 "Validate, create the run directory and report the plan; do not step");
 
@@ -189,6 +194,10 @@ int dispatch(int argc, const char* const* argv) {
       throw ConfigError("--out '': the run directory name is empty; name a directory, or leave --out out for "
                         "runs/<config name>-<UTC time>");
     if (!out_dir.empty()) run_opt.out = fs::path(out_dir);
+    if (run->count("--from") > 0) {
+      if (from.empty()) throw ConfigError("--from '': name a checkpoint file or a run directory to branch from");
+      run_opt.from = fs::path(from);
+    }
     run_opt.command_line = joined_command_line(argc, argv);
     run_opt.plots = !no_plots;
     return run_case(run_opt);

@@ -15,6 +15,7 @@ struct RunOptions {
   bool force = false;                           // replace an existing run directory
   bool dry_run = false;                         // set up and report, do not step
   bool plots = true;                            // draw RUN/plots/ at the end (plots.hpp)
+  std::optional<std::filesystem::path> from;    // --from: a checkpoint file or a run directory to branch from
   std::string command_line;                     // for log.txt
 };
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "capsflow/config/config.hpp"
 #include "capsflow/config/loader.hpp"
@@ -253,21 +254,46 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
     if (cfg.output.membranes_every > 0) membranes.write(s.steps(), s.time(), s.capsules());
     if (fields) write_fields();
   }
+  // The state after the last step that wrote anything (a row, a snapshot, a checkpoint): an
+  // unstable step goes back to it (Simulation::retry_finer), so nothing written is ever redone.
+  io::Checkpoint since_output;
+  const bool may_retry = cfg.time.on_instability == config::InstabilityAction::substep;
+  if (may_retry) s.save_state_into(since_output, fingerprint);
   auto last_checkpoint = std::chrono::steady_clock::now();
   while (s.steps() < s.total_steps()) {
-    s.step();
+    const int substeps = s.substeps();
+    try {
+      s.step();
+    } catch (const NumericalError& unstable) {
+      if (!may_retry) throw;
+      if (!s.retry_finer(since_output))
+        throw NumericalError(fmt::format("{}; retried with up to {} sub-steps per step (time.max_substeps = {}) without "
+                                         "getting past it",
+                                         unstable.what(), s.substeps(), cfg.time.max_substeps));
+      log.write(fmt::format("retry {}: {}; back to step {} (t = {:.6g}), on with {} sub-steps per step for {} shear-rate "
+                            "times (time.on_instability)",
+                            s.retries(), unstable.what(), s.steps(), s.time(), s.substeps(), cfg.time.substep_window));
+      continue;
+    }
+    if (s.substeps() != substeps)
+      log.write(fmt::format("step {} (t = {:.6g}): {} from here, after {} shear-rate times without trouble", s.steps(), s.time(),
+                            s.substeps() == 1 ? std::string("whole steps") : fmt::format("{} sub-steps per step", s.substeps()),
+                            cfg.time.substep_window));
     const bool last = s.steps() == s.total_steps();
-    if (s.steps() % cfg.output.every == 0 || last) output();
-    contacts.after_step(s, s.steps() % cfg.output.every == 0 || last);
+    bool wrote = false;
+    if (s.steps() % cfg.output.every == 0 || last) output(), wrote = true;
+    contacts.after_step(s, s.steps() % cfg.output.every == 0 || last);  // writes contacts.csv only at output steps
     if (cfg.output.membranes_every > 0 && (s.steps() % cfg.output.membranes_every == 0 || last))
-      membranes.write(s.steps(), s.time(), s.capsules());
-    if (fields && (s.steps() % cfg.output.fields_every == 0 || last)) write_fields();
+      membranes.write(s.steps(), s.time(), s.capsules()), wrote = true;
+    if (fields && (s.steps() % cfg.output.fields_every == 0 || last)) write_fields(), wrote = true;
     const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() / 60.0;
     if (last || (cfg.checkpoint.every > 0 && s.steps() % cfg.checkpoint.every == 0) ||
         (cfg.checkpoint.minutes > 0 && minutes >= cfg.checkpoint.minutes)) {
       checkpoint();
       last_checkpoint = std::chrono::steady_clock::now();
+      wrote = true;
     }
+    if (wrote && may_retry) s.save_state_into(since_output, fingerprint);
     progress.update(s.steps(), s.time());
     if (const int signal = StopSignals::requested(); signal != 0 && !last) {
       if (checkpoint_step != s.steps()) checkpoint();  // (not twice: that would drop the older of the two kept)
@@ -358,6 +384,52 @@ void check_resumed_end(double t_end, const io::Checkpoint& ck, double dt) {
   }
 }
 
+// The state a branch starts from (`capsflow run --from`): a checkpoint
+// file, or a run directory's newest intact checkpoint.
+io::CheckpointRead branch_checkpoint(const fs::path& from) {
+  std::error_code ec;
+  if (fs::is_directory(from, ec)) return io::read_latest_checkpoint(from);
+  if (!fs::is_regular_file(from, ec))
+    throw IoError(fmt::format("--from {}: no such checkpoint file or run directory", from.string()));
+  io::CheckpointRead r;
+  try {
+    r.checkpoint = io::read_checkpoint(from);
+  } catch (const Error& e) {
+    throw IoError(fmt::format("--from {}: {}", from.string(), e.what()));
+  }
+  r.file = from;
+  return r;
+}
+
+// A branch is a new run: --out must not be the run it starts from (with
+// --force that would delete the checkpoints it came from).
+void refuse_branch_into_itself(const fs::path& from, const fs::path& out) {
+  std::error_code ec;
+  const fs::path source = fs::is_directory(from, ec) ? from : from.parent_path().parent_path();
+  if (fs::exists(out, ec) && fs::equivalent(source, out, ec))
+    throw ConfigError(fmt::format("--out {} is the run --from {} starts from; a branch is a new run directory: name "
+                                  "another with --out",
+                                  out.string(), from.string()));
+}
+
+// A branch: the simulation of this configuration started from another run's
+// checkpoint, fitted (Simulation::start_from) before the run directory exists,
+// so a checkpoint that does not fit creates nothing.
+std::unique_ptr<sim::Simulation> branch_of(const config::Config& cfg, int threads, const fs::path& from,
+                                           std::string& described) {
+  if (cfg.capsules.empty())
+    throw UnsupportedError("--from: a case without capsules has no state worth branching from (it is one solve)");
+  const io::CheckpointRead ck = branch_checkpoint(from);
+  auto s = std::make_unique<sim::Simulation>(cfg, threads);
+  s->start_from(ck.checkpoint, ck.file.string());
+  const double dt_then = ck.checkpoint.array("simulation").at(0);
+  described = fmt::format("branched from {} (step {}, t = {}, time step {:.6g}{})", ck.file.string(), ck.checkpoint.step,
+                          config::format_real(ck.checkpoint.t), dt_then,
+                          dt_then == s->dt() ? ", kept: the exact continuation of its state"
+                                             : fmt::format(", now {:.6g}: the first step is Euler", s->dt()));
+  return s;
+}
+
 }  // namespace
 
 std::string show_config(const std::optional<fs::path>& file, const std::vector<std::string>& overrides) {
@@ -370,7 +442,10 @@ int run_case(const RunOptions& opt) {
   const config::Config cfg = config::build(load(opt.config, opt.overrides));  // config errors: before anything is created
   if (!opt.dry_run) check_memory(cfg);  // (a dry run reports it in the plan)
   const int threads = apply_threads(opt.threads);
+  std::string branched;
+  std::unique_ptr<sim::Simulation> branch = opt.from ? branch_of(cfg, threads, *opt.from, branched) : nullptr;
   const fs::path out = opt.out ? *opt.out : io::default_run_path(opt.config ? opt.config->stem().string() : "default");
+  if (opt.from) refuse_branch_into_itself(*opt.from, out);
   const auto dir = io::RunDirectory::create(out, cfg.resolved.to_toml(), opt.force);
 
   io::RunLog log(dir.file("log.txt"), false);
@@ -380,6 +455,7 @@ int run_case(const RunOptions& opt) {
   log.write(fmt::format("config {} (fingerprint {}), {} OpenMP threads", cfg.resolved.source,
                         cfg.resolved.fingerprint(), threads));
   for (const auto& w : dir.warnings()) log.write("warning: " + w);
+  if (branch) log.write(branched);
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
@@ -401,9 +477,9 @@ int run_case(const RunOptions& opt) {
     } else {
       int stopped = 0;
       try {
-        sim::Simulation simulation(cfg, threads);
+        if (!branch) branch = std::make_unique<sim::Simulation>(cfg, threads);
         const StopSignals stop_signals;  // Ctrl-C or kill: checkpoint and stop (during set-up: end at once)
-        stopped = run_capsules(cfg, dir, log, simulation, false, last);
+        stopped = run_capsules(cfg, dir, log, *branch, false, last);
       } catch (const std::exception&) {
         failed_steps = last.steps;
         throw;

@@ -268,6 +268,61 @@ TEST_F(Cli, ResumedRunIsBitwiseIdenticalToAnUninterruptedOne) {
   EXPECT_OUTPUT_HAS(changed, "another configuration");
 }
 
+// The rows of a time series after time t0 (the header dropped).
+std::string rows_after(const std::string& csv, double t0) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::getline(in, line);
+  while (std::getline(in, line))
+    if (std::stod(line.substr(0, line.find(','))) > t0) out += line + "\n";
+  return out;
+}
+
+TEST_F(Cli, ABranchStartsFromAnotherRunsCheckpointWithOtherSettings) {
+  // 32 steps in one go; 18 steps, then a branch of those 18 to 32 steps. With the same settings the
+  // branch is the exact continuation (rows after its start bitwise those of the whole run); with half
+  // the time step it goes on from the same state (the first step Euler) to the same end.
+  const std::string common = " --threads 1 --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0] --set capsule[0].level=3"
+                             " --set output.every=4 --set output.membranes_every=8";
+  ASSERT_EQ(capsflow("run --no-plots --out " + (dir / "whole").string() + common + " --set time.dt=0.015625 --set time.t_end=0.5").code, 0);
+  ASSERT_EQ(capsflow("run --no-plots --out " + (dir / "parts").string() + common + " --set time.dt=0.015625 --set time.t_end=0.28125").code, 0);
+  const std::string ck = (dir / "parts" / "checkpoint" / "step_000000018.h5").string();
+  auto same = capsflow("run --no-plots --out " + (dir / "same").string() + " --from " + ck + common +
+                       " --set time.dt=0.015625 --set time.t_end=0.5");
+  ASSERT_EQ(same.code, 0) << same.output;
+  EXPECT_EQ(rows_after(read(dir / "same" / "capsules.csv"), 0.28125), rows_after(read(dir / "whole" / "capsules.csv"), 0.28125));
+  EXPECT_NE(read(dir / "same" / "capsules.csv").find("\n0.28125,0,"), std::string::npos);  // its first row: the state it started from
+  EXPECT_NE(read(dir / "same" / "log.txt").find("branched from " + ck + " (step 18, t = 0.28125, time step 0.015625, kept"),
+            std::string::npos);
+  // Half the step, from the run directory (its newest checkpoint).
+  auto half = capsflow("run --no-plots --out " + (dir / "half").string() + " --from " + (dir / "parts").string() + common +
+                       " --set time.dt=0.0078125 --set time.t_end=0.5");
+  ASSERT_EQ(half.code, 0) << half.output;
+  EXPECT_NE(read(dir / "half" / "log.txt").find("now 0.0078125: the first step is Euler"), std::string::npos);
+  EXPECT_NE(read(dir / "half" / "summary.json").find("\"steps\": 64"), std::string::npos);
+  const std::string halved = rows_after(read(dir / "half" / "capsules.csv"), 0.28125);
+  EXPECT_NE(halved.find("\n0.5,0,"), std::string::npos);
+  EXPECT_NE(halved, rows_after(read(dir / "whole" / "capsules.csv"), 0.28125));
+  // A state that does not fit is refused before anything is created, naming what differs.
+  const auto refused = [&](const std::string& name, const std::string& args, const std::string& says) {
+    auto r = capsflow("run --no-plots --out " + (dir / name).string() + " --from " + ck + common + " --set time.t_end=0.5 " + args);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_OUTPUT_HAS(r, says);
+    EXPECT_FALSE(fs::exists(dir / name)) << name;
+  };
+  refused("grid", "--set time.dt=0.015625 --set grid.cells=[32,16,32]", "its pressure field has 32768 values, this grid 16384; a branch keeps grid.cells");
+  refused("mesh", "--set time.dt=0.015625 --set capsule[0].level=2", "capsule 0 has 642 control points in the checkpoint, 162 in this configuration");
+  refused("step", "--set time.dt=0.01", "its time t = 0.28125 is not a whole number of this run's time steps (dt = 0.01)");
+  refused("early", "--set time.dt=0.015625 --set time.t_end=0.25", "is not before time.t_end = 0.25");
+  auto itself = capsflow("run --no-plots --force --out " + (dir / "parts").string() + " --from " + ck + common + " --set time.t_end=0.5");
+  EXPECT_EQ(itself.code, 2) << itself.output;
+  EXPECT_OUTPUT_HAS(itself, "is the run --from");
+  EXPECT_TRUE(fs::exists(ck));
+  auto missing = capsflow("run --no-plots --out " + (dir / "missing").string() + " --from " + (dir / "nothing.h5").string());
+  EXPECT_EQ(missing.code, 3) << missing.output;
+  EXPECT_OUTPUT_HAS(missing, "no such checkpoint file or run directory");
+}
+
 // --- Refused up front, each naming the key and the fix ----------------------
 
 TEST_F(Cli, AGridThatCannotFitInMemoryIsRefusedBeforeAllocating) {

@@ -112,6 +112,9 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.time.t_end = rd.get<double>("time", "t_end");
   if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
   cfg.time.max_volume_change = rd.get<double>("time", "max_volume_change");
+  cfg.time.on_instability = parse_enum(rd.get<std::string>("time", "on_instability"), instability_action_names);
+  cfg.time.max_substeps = static_cast<int>(rd.get<std::int64_t>("time", "max_substeps"));
+  cfg.time.substep_window = rd.get<double>("time", "substep_window");
   cfg.output.every = rd.get<std::int64_t>("output", "every");
   cfg.output.membranes_every = rd.get<std::int64_t>("output", "membranes_every");
   cfg.output.membranes_refine = static_cast<int>(rd.get<std::int64_t>("output", "membranes_refine"));
@@ -175,6 +178,10 @@ void check_cross_keys(const Config& cfg) {
   if (cfg.time.dt && *cfg.time.dt > cfg.time.t_end)
     problems.push_back(fmt::format("{}: time.dt = {} exceeds time.t_end = {}", origin("time", "dt"),
                                    format_real(*cfg.time.dt), format_real(cfg.time.t_end)));
+  if (const int m = cfg.time.max_substeps; (m & (m - 1)) != 0)
+    problems.push_back(fmt::format("{}: time.max_substeps = {} must be a power of two (1, 2, 4, 8, ...): the sub-steps "
+                                   "double at each retry",
+                                   origin("time", "max_substeps"), m));
   const double half_ly = 0.5 * cfg.domain.size[1];
   for (std::size_t i = 0; i < cfg.capsules.size(); ++i) {
     const auto& c = cfg.capsules[i];
@@ -251,6 +258,7 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"capsule.bending_reference", enum_names(bending_reference_names)},
           {"flow.initial", enum_names(initial_flow_names)},
           {"contact.on_overlap", enum_names(overlap_action_names)},
+          {"time.on_instability", enum_names(instability_action_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)},
           {"solver.viscous_scheme", enum_names(viscous_scheme_names)},
           {"output.fields", enum_names(field_region_names)}};

@@ -93,10 +93,17 @@ struct SolverConfig {
   int krylov_restart = 20;          // GMRES restart length
 };
 
+enum class InstabilityAction { stop, substep };
+inline constexpr std::array<EnumName<InstabilityAction>, 2> instability_action_names{
+    {{"stop", InstabilityAction::stop}, {"substep", InstabilityAction::substep}}};
+
 struct TimeConfig {
   double t_end;               // [1/shear rate]
   std::optional<double> dt;   // [1/shear rate]; nullopt = automatic estimate
   double max_volume_change = 0.05;  // relative; 0 = no check
+  InstabilityAction on_instability = InstabilityAction::substep;  // sim::Simulation::retry_finer
+  int max_substeps = 8;       // a power of two
+  double substep_window = 1.0;  // [1/shear rate] at the finer step before the coarser is tried again
 };
 
 struct OutputConfig {

@@ -95,7 +95,16 @@ std::vector<SectionSpec> make_schema() {
                 {"max_volume_change", Kind::real, "1",
                  "Largest relative change of a capsule's volume from its initial volume before the run is stopped as unstable; 0: no check.",
                  Value{0.05}, closed(0, 1), {}, std::nullopt, false, "",
-                 "Checked every step on the limit surface the membrane forces are computed on (no extra surface evaluation)."}}});
+                 "Checked every step on the limit surface the membrane forces are computed on (no extra surface evaluation)."},
+                {"on_instability", Kind::choice, "",
+                 "What a step that goes unstable (a marker moving more than half a grid cell, a non-finite force, the volume guard) does: stop the run, or go back to the state after the last output and take it again in twice as many sub-steps.",
+                 Value{std::string("substep")}, {}, {"stop", "substep"}, std::nullopt, false, "",
+                 "Each retry is logged. After time.substep_window without trouble the sub-steps halve again, back to one; a retry beyond time.max_substeps stops the run on the error (docs/suspension.md, \"Instabilities\")."},
+                {"max_substeps", Kind::integer, "", "Most sub-steps per step after retries (a power of two); 1: never retry.",
+                 Value{std::int64_t{8}}, closed(1, 1024), {}, std::nullopt, false, "", ""},
+                {"substep_window", Kind::real, "1/shear rate",
+                 "Time run at the finer step after a retry before the sub-steps are halved again.",
+                 Value{1.0}, positive(), {}, std::nullopt, false, "", ""}}});
 
   s.push_back({"output", false, "Time-series output; per-output sections (fields, membranes) add to it.",
                {{"every", Kind::integer, "steps", "Steps between two rows of the time series.",

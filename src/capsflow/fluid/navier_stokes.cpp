@@ -167,7 +167,16 @@ void NavierStokes::step(const StaggeredVector& f) {
   finish_step();
 }
 
+void NavierStokes::set_time_step(double dt, double implicitness) {
+  stokes_.set_coefficients(implicit_part(re_, dt, implicitness));
+  dt_ = dt;
+  beta_ = implicitness;
+  if (variable_) enable_variable_viscosity(variable_mu0_, variable_options_);
+}
+
 void NavierStokes::enable_variable_viscosity(double mu0, KrylovOptions options) {
+  variable_mu0_ = mu0;
+  variable_options_ = options;
   variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, beta_, mu0, options, stokes_.threads(),
                                                         Planning::estimate);
   scratch_ = StaggeredVector(grid_);

@@ -53,6 +53,13 @@ class NavierStokes {
   // NumericalError if GMRES does not converge.
   KrylovReport step(const StaggeredVector& f, const ViscosityField& mu);
 
+  // Continue with steps of another length dt (and implicitness): the implicit part is factorised
+  // again (and the variable-viscosity solver rebuilt). State, time and the advection history are
+  // kept; the caller decides whether N^{n-1}, computed one old step back, may still enter the
+  // Adams-Bashforth extrapolation (set_previous_advection_valid). Allocates; for rare changes
+  // (sim::Simulation's sub-steps after an instability), not for every step.
+  void set_time_step(double dt, double implicitness);
+
   // Initial conditions (also reset time, step count and advection history).
   void set_shear();  // u = (y, 0, 0)
   void set_rest();   // u = 0 inside, walls moving (impulsive start)
@@ -82,6 +89,8 @@ class NavierStokes {
   FlowField flow_;
   StaggeredVector adv_, adv_prev_;  // N^n (being built), N^{n-1} (overwritten by the rhs in step)
   std::unique_ptr<VariableViscositySolver> variable_;
+  double variable_mu0_ = 1;          // enable_variable_viscosity's arguments, to rebuild it
+  KrylovOptions variable_options_{};  // for another step (set_time_step)
   StaggeredVector scratch_;  // allocated with variable_
   bool has_prev_ = false;
   double t_ = 0;

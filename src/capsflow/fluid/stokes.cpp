@@ -59,6 +59,12 @@ StokesSolver::StokesSolver(const Grid& grid, StokesCoefficients c, int threads, 
   factorise();
 }
 
+void StokesSolver::set_coefficients(StokesCoefficients c) {
+  if (!(c.alpha >= 0) || !(c.beta > 0)) throw ConfigError("Stokes solver needs alpha >= 0 and beta > 0");
+  c_ = c;
+  factorise();
+}
+
 std::size_t StokesSolver::memory_bytes() const {
   const std::size_t ny = grid_.ny;
   return modes_ * ny * sizeof(double) + 3 * modes_ * (ny - 1) * sizeof(double) +

@@ -54,6 +54,10 @@ class StokesSolver {
   // The FFTs one solve does (3 forward, 4 inverse), on the solver's buffers: the floor of its cost.
   void transforms_only(const StaggeredVector& f, StaggeredVector& u, RealArray& p);
 
+  // New coefficients (a Navier-Stokes step of another length): the per-mode factorisations are
+  // computed again, the FFT plans and buffers kept. Allocates; not for every step.
+  void set_coefficients(StokesCoefficients c);
+
   const Grid& grid() const { return grid_; }
   StokesCoefficients coefficients() const { return c_; }
   int threads() const { return threads_; }

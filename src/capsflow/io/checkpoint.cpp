@@ -77,6 +77,27 @@ void prune_before(const fs::path& dir, long step, int keep) {
   for (std::size_t i = 0; i + static_cast<std::size_t>(std::max(keep - 1, 0)) < older.size(); ++i) fs::remove(older[i].second, ec);
 }
 
+
+std::vector<double> code_points(const std::string& s) { return {s.begin(), s.end()}; }
+
+// Reads a checkpoint just written back: a write that failed unnoticed (a lost
+// block on a full disk) must not pass for the good state. A bad one is deleted.
+void verify_written(const fs::path& file, long step, std::uint64_t sum) {
+  std::string why;
+  try {
+    const Checkpoint back = read_checkpoint(file);
+    if (back.step != step || checkpoint_checksum(back) != sum) why = "it reads back with another step or checksum";
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  if (why.empty()) return;
+  std::error_code ec;
+  fs::remove(file, ec);
+  throw WriteError(file.string(), "it does not read back intact (" + why + "); deleted, the older checkpoints are kept");
+}
+
+}  // namespace
+
 // The header values are stored as datasets of doubles (the checksum split into two 32-bit halves,
 // each exact in a double); the fingerprint as its 16 hex digits' code points.
 Checkpoint read_checkpoint(const fs::path& file) {
@@ -100,26 +121,6 @@ Checkpoint read_checkpoint(const fs::path& file) {
   if (checkpoint_checksum(c) != stored) throw IoError("checksum mismatch (damaged file)");
   return c;
 }
-
-std::vector<double> code_points(const std::string& s) { return {s.begin(), s.end()}; }
-
-// Reads a checkpoint just written back: a write that failed unnoticed (a lost
-// block on a full disk) must not pass for the good state. A bad one is deleted.
-void verify_written(const fs::path& file, long step, std::uint64_t sum) {
-  std::string why;
-  try {
-    const Checkpoint back = read_checkpoint(file);
-    if (back.step != step || checkpoint_checksum(back) != sum) why = "it reads back with another step or checksum";
-  } catch (const Error& e) {
-    why = e.what();
-  }
-  if (why.empty()) return;
-  std::error_code ec;
-  fs::remove(file, ec);
-  throw WriteError(file.string(), "it does not read back intact (" + why + "); deleted, the older checkpoints are kept");
-}
-
-}  // namespace
 
 fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c, int keep) {
   const fs::path dir = run_dir / "checkpoint";

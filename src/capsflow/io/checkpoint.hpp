@@ -30,6 +30,9 @@ std::uint64_t checkpoint_checksum(const Checkpoint& c);
 // Writes RUN/checkpoint/step_<step>.h5 and deletes all but the newest `keep`.
 std::filesystem::path write_checkpoint(const std::filesystem::path& run_dir, const Checkpoint& c, int keep = 2);
 
+// One checkpoint file, its checksum verified; IoError if it does not read or is damaged.
+Checkpoint read_checkpoint(const std::filesystem::path& file);
+
 struct CheckpointRead {
   Checkpoint checkpoint;
   std::filesystem::path file;

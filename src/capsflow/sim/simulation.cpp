@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <variant>
 
@@ -127,6 +128,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   const double dt0 = dt_override ? *dt_override : cfg.time.dt.value_or(estimate_.dt);
   total_steps_ = std::max(1L, static_cast<long>(std::ceil(cfg.time.t_end / dt0 - 1e-9)));
   dt_ = dt_override ? *dt_override : cfg.time.t_end / static_cast<double>(total_steps_);
+  substep_window_ = std::max(1L, std::lround(cfg.time.substep_window / dt_));
   const auto planning = planning_of(cfg);
   double mu_min = 1, mu_max = 1;
   for (const auto& c : capsules_) {
@@ -268,19 +270,20 @@ void Simulation::interpolate_velocities() {
 
 // X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1}) + dX_V, with the check that no marker moved more than
 // half a grid cell by the flow (the volume correction is not counted: it is a few 1e-5 a).
-void Simulation::advance_markers() {
+void Simulation::advance_markers(double step) {
   const double h = std::min({grid_.hx, grid_.hy, grid_.hz});
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     Capsule& cap = capsules_[c];
     for (std::size_t i = 0; i < cap.x.size(); ++i) {
       const Vec3 v = cap.has_previous_velocity ? 1.5 * cap.U[i] - 0.5 * cap.U_prev[i] : cap.U[i];
-      const Vec3 dx = dt_ * v;
+      const Vec3 dx = step * v;
       const double moved = norm(dx);
       if (!std::isfinite(moved) || moved > 0.5 * h)
         throw NumericalError(fmt::format(
-            "the run went unstable at step {} (t = {:.6g}): capsule {} control point {} moved {:.3g} a in one step "
+            "the run went unstable at step {} (t = {:.6g}): capsule {} control point {} moved {:.3g} a in one {} "
             "(more than half a grid cell, {:.3g} a); reduce time.dt (now {:.3g}; the estimate was {:.3g})",
-            steps_ + 1, t_, c, i, moved, 0.5 * h, dt_, estimate_.dt));
+            steps_ + 1, t_, c, i, moved, substeps_ > 1 ? fmt::format("sub-step of {:.3g}", step) : "step", 0.5 * h,
+            dt_, estimate_.dt));
       cap.x[i] += dx;
       if (volume_correction_.enabled()) cap.x[i] += volume_correction_.displacement(c, i);
     }
@@ -289,15 +292,68 @@ void Simulation::advance_markers() {
   }
 }
 
-void Simulation::step() {
+void Simulation::sub_step(double h) {
   compute_forces();
   spread_forces();
   solve_fluid();
   interpolate_velocities();
-  advance_markers();
+  advance_markers(h);
   separation_.apply(capsules_);
   track_markers();
+}
+
+void Simulation::step() {
+  const double h = dt_ / substeps_;
+  for (int j = 1; j < substeps_; ++j) {
+    sub_step(h);
+    t_ = static_cast<double>(steps_) * dt_ + j * h;
+  }
+  sub_step(h);
   t_ = static_cast<double>(++steps_) * dt_;
+  if (substeps_ > 1 && --substep_window_left_ <= 0) {  // a window without trouble: try the coarser step
+    set_substeps(substeps_ / 2);
+    substep_window_left_ = substeps_ > 1 ? substep_window_ : 0;
+  }
+}
+
+void Simulation::apply_substeps(int m) {
+  if (m == substeps_) return;
+  substeps_ = m;
+  const double h = dt_ / m;
+  if (ns_) ns_->set_time_step(h, viscous_implicitness(cfg_, h));
+}
+
+void Simulation::set_substeps(int m) {
+  apply_substeps(m);
+  for (auto& cap : capsules_) cap.has_previous_velocity = false;  // U^{n-1} is a step of another length back
+  if (ns_) ns_->set_previous_advection_valid(false);
+}
+
+bool Simulation::retry_finer(const io::Checkpoint& snapshot) {
+  if (cfg_.time.on_instability != config::InstabilityAction::substep) return false;
+  const auto& rec = snapshot.array("step_recovery");
+  int m = 2 * std::max(substeps_, static_cast<int>(rec.at(0)));
+  // Back to the same state again (the trouble came back after the sub-steps were halved, before
+  // the next output): finer than last time, so that the retries from one state end.
+  if (snapshot.step == retried_from_step_) m = std::max(m, 2 * retried_substeps_);
+  if (m > cfg_.time.max_substeps) return false;
+  restore_state(snapshot);
+  set_substeps(m);
+  substep_window_left_ = substep_window_;
+  retried_from_step_ = snapshot.step;
+  retried_substeps_ = m;
+  ++retries_;
+  return true;
+}
+
+void Simulation::restore_step_recovery(const io::Checkpoint& c) {
+  std::array<double, 4> r{1.0, 0.0, -1.0, 1.0};  // checkpoints from before the retries: whole steps
+  for (const auto& [name, a] : c.arrays)
+    if (name == "step_recovery" && a.size() == r.size()) std::copy(a.begin(), a.end(), r.begin());
+  apply_substeps(static_cast<int>(r[0]));  // the restored histories belong to this step length
+  substep_window_left_ = static_cast<long>(r[1]);
+  retried_from_step_ = static_cast<long>(r[2]);
+  retried_substeps_ = static_cast<int>(r[3]);
 }
 
 fluid::FluidDiagnostics Simulation::fluid_diagnostics() const { return fluid::diagnose(grid_, flow(), t_); }
@@ -335,18 +391,6 @@ namespace capsflow::sim {
 
 namespace {
 
-template <class Array>
-std::vector<double> copy_of(const Array& a) {
-  return std::vector<double>(a.begin(), a.end());
-}
-
-std::vector<double> flatten(const std::vector<Vec3>& v) {
-  std::vector<double> out;
-  out.reserve(3 * v.size());
-  for (const auto& p : v) out.insert(out.end(), {p.x, p.y, p.z});
-  return out;
-}
-
 void unflatten(const std::vector<double>& a, std::vector<Vec3>& v, const std::string& name) {
   if (a.size() != 3 * v.size())
     throw IoError(fmt::format("checkpoint array {} has {} values, this configuration needs {}", name, a.size(), 3 * v.size()));
@@ -378,34 +422,69 @@ void Simulation::restore_correction_records(const io::Checkpoint& c) {
 
 io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
   io::Checkpoint c;
+  save_state_into(c, fingerprint);
+  return c;
+}
+
+namespace {
+
+void set_values(std::vector<double>& a, const std::vector<Vec3>& v) {
+  a.resize(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    a[3 * i] = v[i].x;
+    a[3 * i + 1] = v[i].y;
+    a[3 * i + 2] = v[i].z;
+  }
+}
+
+template <class Array>
+void set_values(std::vector<double>& a, const Array& v) {
+  a.assign(v.begin(), v.end());
+}
+
+}  // namespace
+
+// The arrays in a fixed order; a Checkpoint filled before by this run is refilled in place (its
+// names kept, its vectors reused): the in-memory snapshot of the run loop allocates nothing.
+void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerprint) const {
+  std::size_t next = 0;
+  const auto slot = [&](const auto& name) -> std::vector<double>& {
+    if (next == c.arrays.size()) c.arrays.emplace_back(name(), std::vector<double>{});
+    return c.arrays[next++].second;
+  };
   c.fingerprint = fingerprint;
   c.step = steps_;
   c.t = t_;
-  c.arrays.emplace_back("simulation", std::vector<double>{dt_, static_cast<double>(krylov_last_), static_cast<double>(krylov_max_),
-                                                          static_cast<double>(krylov_total_)});
+  set_values(slot([] { return std::string("simulation"); }),
+             std::array<double, 4>{dt_, static_cast<double>(krylov_last_), static_cast<double>(krylov_max_),
+                                   static_cast<double>(krylov_total_)});
   for (std::size_t k = 0; k < capsules_.size(); ++k) {
     const Capsule& cap = capsules_[k];
-    c.arrays.emplace_back(fmt::format("capsule_{}_x", k), flatten(cap.x));
-    c.arrays.emplace_back(fmt::format("capsule_{}_U_prev", k), flatten(cap.U_prev));
-    c.arrays.emplace_back(fmt::format("capsule_{}_has_prev", k), std::vector<double>{cap.has_previous_velocity ? 1.0 : 0.0});
-    c.arrays.emplace_back(fmt::format("capsule_{}_phase", k), std::vector<double>{phase_[k]});
+    set_values(slot([k] { return fmt::format("capsule_{}_x", k); }), cap.x);
+    set_values(slot([k] { return fmt::format("capsule_{}_U_prev", k); }), cap.U_prev);
+    set_values(slot([k] { return fmt::format("capsule_{}_has_prev", k); }),
+               std::array<double, 1>{cap.has_previous_velocity ? 1.0 : 0.0});
+    set_values(slot([k] { return fmt::format("capsule_{}_phase", k); }), std::array<double, 1>{phase_[k]});
   }
-  c.arrays.emplace_back("volume_correction_shift", volume_correction_.cumulative_shift());
-  c.arrays.emplace_back("separation_shift", flatten(separation_.cumulative_shift()));
+  set_values(slot([] { return std::string("volume_correction_shift"); }), volume_correction_.cumulative_shift());
+  set_values(slot([] { return std::string("separation_shift"); }), separation_.cumulative_shift());
+  set_values(slot([] { return std::string("step_recovery"); }),
+             std::array<double, 4>{static_cast<double>(substeps_), static_cast<double>(substep_window_left_),
+                                   static_cast<double>(retried_from_step_), static_cast<double>(retried_substeps_)});
   const fluid::FlowField& f = flow();
-  c.arrays.emplace_back("flow_u_x", copy_of(f.u.x));
-  c.arrays.emplace_back("flow_u_y", copy_of(f.u.y));
-  c.arrays.emplace_back("flow_u_z", copy_of(f.u.z));
-  c.arrays.emplace_back("flow_p", copy_of(f.p));
+  set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
+  set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
+  set_values(slot([] { return std::string("flow_u_z"); }), f.u.z);
+  set_values(slot([] { return std::string("flow_p"); }), f.p);
   if (ns_) {
     const auto& adv = const_cast<fluid::NavierStokes&>(*ns_).previous_advection();
-    c.arrays.emplace_back("ns_advection_x", copy_of(adv.x));
-    c.arrays.emplace_back("ns_advection_y", copy_of(adv.y));
-    c.arrays.emplace_back("ns_advection_z", copy_of(adv.z));
-    c.arrays.emplace_back("ns_state", std::vector<double>{ns_->has_previous_advection() ? 1.0 : 0.0, ns_->time(),
-                                                          static_cast<double>(ns_->steps())});
+    set_values(slot([] { return std::string("ns_advection_x"); }), adv.x);
+    set_values(slot([] { return std::string("ns_advection_y"); }), adv.y);
+    set_values(slot([] { return std::string("ns_advection_z"); }), adv.z);
+    set_values(slot([] { return std::string("ns_state"); }),
+               std::array<double, 3>{ns_->has_previous_advection() ? 1.0 : 0.0, ns_->time(), static_cast<double>(ns_->steps())});
   }
-  return c;
+  c.arrays.resize(next);
 }
 
 void Simulation::restore_state(const io::Checkpoint& c) {
@@ -425,6 +504,7 @@ void Simulation::restore_state(const io::Checkpoint& c) {
     phase_[k] = c.array(fmt::format("capsule_{}_phase", k)).at(0);
   }
   restore_correction_records(c);
+  restore_step_recovery(c);
   fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
   fill(f.u.x, c.array("flow_u_x"), "flow_u_x");
   fill(f.u.y, c.array("flow_u_y"), "flow_u_y");
@@ -440,6 +520,74 @@ void Simulation::restore_state(const io::Checkpoint& c) {
     ns_->set_time(st.at(1));
     ns_->set_steps(static_cast<long>(st.at(2)));
   }
+}
+
+
+namespace {
+
+long capsules_in(const io::Checkpoint& c) {
+  long n = 0;
+  const auto has = [&](long k) {
+    const std::string name = fmt::format("capsule_{}_x", k);
+    return std::any_of(c.arrays.begin(), c.arrays.end(), [&](const auto& a) { return a.first == name; });
+  };
+  while (has(n)) ++n;
+  return n;
+}
+
+bool has_array(const io::Checkpoint& c, const std::string& name) {
+  return std::any_of(c.arrays.begin(), c.arrays.end(), [&](const auto& a) { return a.first == name; });
+}
+
+}  // namespace
+
+void Simulation::start_from(const io::Checkpoint& c, const std::string& source) {
+  const auto refuse = [&](const std::string& why) {
+    throw ConfigError(fmt::format("--from {}: {}", source, why));
+  };
+  const auto& sim = c.array("simulation");
+  if (sim.size() != 4) refuse("not a checkpoint of a run with capsules (no simulation record)");
+  const long n = capsules_in(c);
+  if (n != static_cast<long>(capsules_.size()))
+    refuse(fmt::format("the checkpoint holds {} capsules, this configuration {}; a branch keeps the capsules "
+                       "(capsule, suspension.count)",
+                       n, capsules_.size()));
+  for (std::size_t k = 0; k < capsules_.size(); ++k) {
+    const std::size_t values = c.array(fmt::format("capsule_{}_x", k)).size();
+    if (values != 3 * capsules_[k].x.size())
+      refuse(fmt::format("capsule {} has {} control points in the checkpoint, {} in this configuration; a branch keeps "
+                         "the control meshes (capsule.base, capsule.level)",
+                         k, values / 3, capsules_[k].x.size()));
+  }
+  const fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
+  if (c.array("flow_p").size() != f.p.size())
+    refuse(fmt::format("its pressure field has {} values, this grid {}; a branch keeps grid.cells", c.array("flow_p").size(),
+                       f.p.size()));
+  if (has_array(c, "ns_state") != static_cast<bool>(ns_))
+    refuse(ns_ ? "it was written by a Stokes run (flow.Re = 0), this one has inertia; a branch keeps the kind of flow"
+               : "it was written by a Navier-Stokes run (flow.Re > 0), this one is Stokes; a branch keeps the kind of flow");
+  const double t0 = c.t, steps0 = std::round(t0 / dt_);
+  if (std::abs(steps0 * dt_ - t0) > 1e-9 * std::max(1.0, t0))
+    refuse(fmt::format("its time t = {} is not a whole number of this run's time steps (dt = {}); choose time.dt so that "
+                       "{} / dt is a whole number, e.g. {}",
+                       config::format_real(t0), config::format_real(dt_), config::format_real(t0),
+                       config::format_real(sim[0] / 2)));
+  if (static_cast<long>(steps0) >= total_steps_)
+    refuse(fmt::format("its time t = {} is not before time.t_end = {}; give a later time.t_end", config::format_real(t0),
+                       config::format_real(cfg_.time.t_end)));
+  if (sim[0] == dt_) {
+    restore_state(c);
+    return;
+  }
+  io::Checkpoint same_step = c;  // the state with this run's step and no multistep history
+  same_step.step = static_cast<long>(steps0);
+  for (auto& [name, a] : same_step.arrays) {
+    if (name == "simulation") a[0] = dt_;
+    if (name.size() > 9 && name.compare(name.size() - 9, 9, "_has_prev") == 0) a.assign(1, 0.0);
+    if (name == "ns_state") a = {0.0, t0, steps0};
+    if (name == "step_recovery") a = {1.0, 0.0, -1.0, 1.0};
+  }
+  restore_state(same_step);
 }
 
 }  // namespace capsflow::sim

@@ -95,8 +95,35 @@ class Simulation {
   // Restores a saved state into a simulation built from the same
   // configuration; IoError if the arrays do not fit it.
   void restore_state(const io::Checkpoint& c);
+  // Starts this simulation, built from a configuration that may differ from
+  // the one that wrote `c` (another time step, other corrections, contact
+  // settings or moduli), from the state in `c`: a branch of a run
+  // (`capsflow run --from`). The state must fit: as many capsules with the
+  // same control meshes, the same grid, Navier-Stokes state exactly when
+  // Re > 0, and a checkpoint time that is a whole number of this run's steps
+  // before t_end. With the same time step this is restore_state (the exact
+  // continuation); with another one the multistep histories (the
+  // Adams-Bashforth velocities U^{n-1}, the advection of the last step) are
+  // dropped, so the first step is Euler as at the start of a run.
+  // ConfigError naming `source`, what differs and the key to change, else.
+  void start_from(const io::Checkpoint& c, const std::string& source);
 
+  // One step of dt: substeps() sub-steps of dt / substeps() each (one, unless an instability
+  // was met: retry_finer). Time and step count advance by dt and one, whatever the sub-steps.
   void step();
+
+  // Recovery from an instability (time.on_instability = "substep"). A step that goes unstable
+  // (a marker moving more than half a grid cell, a non-finite force, the volume guard) is an
+  // explicit method's step beyond the stability limit of a cell whose mesh has locally stiffened
+  // (docs/suspension.md): back to `snapshot` (save_state of this run, taken after its last
+  // output), the run takes twice the sub-steps it had there for time.substep_window, then halves
+  // them again, window by window, back to one. false, with nothing changed, when recovery is off
+  // or time.max_substeps would be passed: the caller then stops the run on the error.
+  bool retry_finer(const io::Checkpoint& snapshot);
+  int substeps() const { return substeps_; }
+  long retries() const { return retries_; }
+  // save_state into `c`, reusing its arrays when this run filled it before (no allocation).
+  void save_state_into(io::Checkpoint& c, const std::string& fingerprint) const;
   double time() const { return t_; }
   long steps() const { return steps_; }
   long total_steps() const { return total_steps_; }
@@ -131,7 +158,11 @@ class Simulation {
   void build_viscosity();
   void solve_fluid();
   void interpolate_velocities();
-  void advance_markers();
+  void advance_markers(double h);
+  void sub_step(double h);
+  void set_substeps(int m);    // and drop the multistep histories (the step length changed)
+  void apply_substeps(int m);  // the step length of m sub-steps in the fluid solver only
+  void restore_step_recovery(const io::Checkpoint& c);
   void restore_correction_records(const io::Checkpoint& c);
   void track_markers();
 
@@ -167,6 +198,12 @@ class Simulation {
   StepEstimate estimate_{};
   double t_ = 0, dt_ = 0;
   long steps_ = 0, total_steps_ = 0;
+  int substeps_ = 1;               // sub-steps per step (retry_finer)
+  long substep_window_left_ = 0;   // steps still to take at substeps_ before halving them
+  long substep_window_ = 0;        // time.substep_window in steps
+  long retries_ = 0;               // retry_finer calls that went on (this process)
+  long retried_from_step_ = -1;    // the state the last retry went back to, and its sub-steps
+  int retried_substeps_ = 1;
 };
 
 }  // namespace capsflow::sim

@@ -13,8 +13,9 @@ void VolumeCorrection::prepare(const std::vector<Capsule>& capsules, const std::
   if (static_cast<int>(dx_.size()) != n) {  // first call: size once
     dx_.resize(n);
     for (int c = 0; c < n; ++c) dx_[c].resize(capsules[c].x.size());
-    if (static_cast<int>(shift_.size()) != n) shift_.assign(n, 0.0);
   }
+  // (apart: a state restored from before the first step has no records yet)
+  if (static_cast<int>(shift_.size()) != n) shift_.assign(n, 0.0);
 #pragma omp parallel for schedule(dynamic)
   for (int c = 0; c < n; ++c) {
     const Capsule& cap = capsules[c];
