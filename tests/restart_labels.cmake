@@ -1,5 +1,5 @@
 # Included by CTest after the discovered GoogleTest cases (TEST_INCLUDE_FILES, tests/CMakeLists.txt):
-# the restart and kill tests (integration, they run the real binary) also carry the label
+# the restart, kill, branch and retry tests (integration, they run the real binary) also carry the label
 # `restart`, which the sanitizer preset selects besides `unit` (CMakePresets.json).
 set_tests_properties(
   StopAndKill.SigtermCheckpointsAndResumeMatchesAnUninterruptedRun
@@ -8,4 +8,6 @@ set_tests_properties(
   StopAndKill.BlowUpKeepsTheLastGoodCheckpointAndOutputs
   Cli.ResumeFailsClearly
   Cli.ResumedRunIsBitwiseIdenticalToAnUninterruptedOne
+  Cli.ABranchStartsFromAnotherRunsCheckpointWithOtherSettings
+  Cli.AnUnstableStepIsTakenAgainInSubSteps
   PROPERTIES LABELS "integration;restart")

@@ -269,7 +269,7 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
       if (!s.retry_finer(since_output))
         throw NumericalError(fmt::format("{}; retried with up to {} sub-steps per step (time.max_substeps = {}) without "
                                          "getting past it",
-                                         unstable.what(), s.substeps(), cfg.time.max_substeps));
+                                         unstable.what(), s.finest_retry(), cfg.time.max_substeps));
       log.write(fmt::format("retry {}: {}; back to step {} (t = {:.6g}), on with {} sub-steps per step for {} shear-rate "
                             "times (time.on_instability)",
                             s.retries(), unstable.what(), s.steps(), s.time(), s.substeps(), cfg.time.substep_window));

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -321,6 +322,43 @@ TEST_F(Cli, ABranchStartsFromAnotherRunsCheckpointWithOtherSettings) {
   auto missing = capsflow("run --no-plots --out " + (dir / "missing").string() + " --from " + (dir / "nothing.h5").string());
   EXPECT_EQ(missing.code, 3) << missing.output;
   EXPECT_OUTPUT_HAS(missing, "no such checkpoint file or run directory");
+}
+
+TEST_F(Cli, AnUnstableStepIsTakenAgainInSubSteps) {
+  // dt = 0.1875 is 12 times the estimate: the first step moves a marker more than half a cell. The
+  // run goes back to the state after its last output (the start), takes the steps in two halves
+  // for time.substep_window = 1 (5 steps), then whole steps again, and finishes.
+  const std::string common = " --no-plots --threads 1 --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0]"
+                             " --set capsule[0].level=3 --set output.every=1 --set time.t_end=3.0";
+  auto r = capsflow("run --out " + (dir / "whole").string() + common + " --set time.dt=0.1875");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string log = read(dir / "whole" / "log.txt");
+  EXPECT_NE(log.find("retry 1: the run went unstable at step 1 (t = 0): capsule 0 control point"), std::string::npos) << log;
+  EXPECT_NE(log.find("back to step 0 (t = 0), on with 2 sub-steps per step for 1 shear-rate times"), std::string::npos) << log;
+  EXPECT_NE(log.find("step 5 (t = 0.9375): whole steps from here"), std::string::npos) << log;
+  EXPECT_EQ(log.find("retry 2:"), std::string::npos) << log;
+  // Every row once, in order, to the end.
+  const std::string rows = rows_after(read(dir / "whole" / "capsules.csv"), -1.0);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 17);
+  EXPECT_NE(rows.find("\n3,0,"), std::string::npos);
+  // Stopped inside the window (the checkpoint at step 3 holds 2 sub-steps, 2 steps to go) and resumed: bitwise the same.
+  ASSERT_EQ(capsflow("run --out " + (dir / "parts").string() + common + " --set time.dt=0.1875 --set time.t_end=0.5625").code, 0);
+  ASSERT_EQ(capsflow("resume --no-plots --threads 1 " + (dir / "parts").string() + " --set time.t_end=3.0").code, 0);
+  EXPECT_EQ(read(dir / "parts" / "capsules.csv"), read(dir / "whole" / "capsules.csv"));
+  // Without the retries the same run stops on the first step.
+  auto stop = capsflow("run --out " + (dir / "stop").string() + common + " --set time.dt=0.1875 --set time.on_instability=stop");
+  EXPECT_EQ(stop.code, 4) << stop.output;
+  EXPECT_OUTPUT_HAS(stop, "the run went unstable at step 1");
+  // dt = 0.3 with no output before the end: the trouble comes back each time the sub-steps are
+  // halved, and the state to go back to is still the start, so each retry from it is finer (2, 4,
+  // 8) until time.max_substeps = 8 is passed: then it stops.
+  auto hopeless = capsflow("run --out " + (dir / "hopeless").string() + common + " --set time.dt=0.3 --set output.every=100");
+  EXPECT_EQ(hopeless.code, 4) << hopeless.output;
+  EXPECT_OUTPUT_HAS(hopeless, "retried with up to 8 sub-steps per step (time.max_substeps = 8) without getting past it");
+  EXPECT_NE(read(dir / "hopeless" / "log.txt").find("on with 8 sub-steps per step"), std::string::npos);
+  auto odd = capsflow("run --dry-run --set time.max_substeps=6");
+  EXPECT_EQ(odd.code, 2) << odd.output;
+  EXPECT_OUTPUT_HAS(odd, "time.max_substeps = 6 must be a power of two");
 }
 
 // --- Refused up front, each naming the key and the fix ----------------------

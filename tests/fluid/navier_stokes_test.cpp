@@ -262,6 +262,43 @@ TEST(NavierStokes, ResumedRunIsBitwiseIdenticalToAnUninterruptedOne) {
   EXPECT_EQ(c.steps(), 6);
 }
 
+// A solver whose step is changed (set_time_step, for the sub-steps after an instability) is the
+// solver of the new step: the same steps from the same state, bitwise, also with the implicitness
+// changed and with the variable-viscosity solver rebuilt.
+TEST(NavierStokes, ChangingTheTimeStepGivesTheSolverOfTheNewStep) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 2.0};
+  const Grid g(12, 10, 8, ms.lx, ms.ly, ms.lz);
+  const double re = 4.0, dt = 0.05;
+  for (const double beta : {0.5, 1.0}) {
+    NavierStokes changed(g, re, 4 * dt, 1, Planning::estimate, 1.5 - beta), made(g, re, dt, 1, Planning::estimate, beta);
+    changed.set_time_step(dt, beta);
+    EXPECT_EQ(changed.dt(), dt);
+    EXPECT_EQ(changed.implicitness(), beta);
+    changed.flow() = ms.exact(g, 0.0);
+    made.flow() = ms.exact(g, 0.0);
+    for (int n = 0; n < 3; ++n) {
+      const StaggeredVector f = ms.force(g, made.time() + dt / 2, 0.0, 1.0, re);
+      changed.step(f);
+      made.step(f);
+    }
+    EXPECT_EQ(changed.flow().u.x, made.flow().u.x) << beta;
+    EXPECT_EQ(changed.flow().u.y, made.flow().u.y) << beta;
+    EXPECT_EQ(changed.flow().p, made.flow().p) << beta;
+  }
+  NavierStokes changed(g, re, 4 * dt, 1, Planning::estimate), made(g, re, dt, 1, Planning::estimate);
+  changed.enable_variable_viscosity(1.0, {1e-12, 50, 10});
+  made.enable_variable_viscosity(1.0, {1e-12, 50, 10});
+  changed.set_time_step(dt, 0.5);
+  changed.flow() = ms.exact(g, 0.0);
+  made.flow() = ms.exact(g, 0.0);
+  const ViscosityField one(g);
+  const StaggeredVector f = ms.force(g, dt / 2, 0.0, 1.0, re);
+  changed.step(f, one);
+  made.step(f, one);
+  EXPECT_EQ(changed.flow().u.x, made.flow().u.x);
+  EXPECT_EQ(changed.flow().p, made.flow().p);
+}
+
 // The variable-viscosity step with mu = 1 everywhere must agree with the constant-viscosity step.
 TEST(NavierStokes, VariableViscosityStepWithUnitViscosityMatchesTheConstantStep) {
   const test::Manufactured ms{3.0, 2.0, 2.0, 2.0};

@@ -122,6 +122,7 @@ class Simulation {
   bool retry_finer(const io::Checkpoint& snapshot);
   int substeps() const { return substeps_; }
   long retries() const { return retries_; }
+  int finest_retry() const { return retried_substeps_; }  // the sub-steps of the last retry
   // save_state into `c`, reusing its arrays when this run filled it before (no allocation).
   void save_state_into(io::Checkpoint& c, const std::string& fingerprint) const;
   double time() const { return t_; }
