@@ -44,3 +44,24 @@ TEST(Capsule, OctahedralBaseIsSeparatedForTheModifiedRules) {
   const auto loop = sim::make_capsule(capsule({"capsule[0].base=octahedron", "capsule[0].level=0", "capsule[0].scheme=loop"}));
   EXPECT_EQ(loop.mesh.faces.size(), 8u);
 }
+
+// One stencil table per connectivity, scheme and quadrature: capsules that share all three share
+// it (74 identical cells build one); any difference builds its own; and the shared table gives
+// the capsule what its own would (it depends on nothing else).
+TEST(Capsule, CapsulesOfOneConnectivityShareTheirStencilTable) {
+  std::vector<sim::Capsule> built;
+  built.push_back(sim::make_capsule(capsule({"capsule[0].shape=biconcave", "capsule[0].level=2"})));
+  const auto moved = capsule({"capsule[0].shape=biconcave", "capsule[0].level=2", "capsule[0].center=[1.0, 0.5, -2.0]",
+                              "capsule[0].orientation=[0.0, 1.0, 0.0, 0.7]"});
+  const auto shared = sim::make_capsule(moved, built);
+  EXPECT_EQ(shared.stencils, built[0].stencils);
+  const auto own = sim::make_capsule(moved);
+  EXPECT_NE(own.stencils, built[0].stencils);
+  EXPECT_EQ(own.stencils->vertices(), shared.stencils->vertices());
+  EXPECT_EQ(own.stencils->weights(), shared.stencils->weights());
+  EXPECT_EQ(own.reference, shared.reference);
+  for (const auto& other : {std::vector<std::string>{"capsule[0].shape=biconcave", "capsule[0].level=1"},
+                            {"capsule[0].shape=biconcave", "capsule[0].level=2", "capsule[0].scheme=loop"},
+                            {"capsule[0].shape=biconcave", "capsule[0].level=2", "capsule[0].quadrature=three_point"}})
+    EXPECT_NE(sim::make_capsule(capsule(other), built).stencils, built[0].stencils) << other.back();
+}

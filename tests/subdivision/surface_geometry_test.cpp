@@ -245,3 +245,22 @@ TEST(VertexCurvatures, SphereAndRegularCorners) {
     }
   }
 }
+
+// The curvature stencils built once give vertex_curvatures bitwise, for any control points on the
+// connectivity (here the sphere squashed and sheared), in both schemes.
+TEST(VertexCurvatures, StencilsBuiltOnceGiveTheSameCurvatures) {
+  const mesh::TriMesh m = mesh::geodesic_sphere(Base::icosahedron, 2);
+  const mesh::Topology t(m.faces, static_cast<int>(m.vertices.size()));
+  std::vector<Vec3> x = m.vertices;
+  for (auto& p : x) p = {p.x + 0.3 * p.y, 0.5 * p.y, p.z * (1 + 0.2 * p.x)};
+  for (Evaluation mode : {Evaluation::loop, Evaluation::modified_loop}) {
+    const VertexCurvatureStencils table(t, m.faces, mode);
+    EXPECT_EQ(table.vertex_count(), t.vertex_count());
+    for (const std::vector<Vec3>* points : {&m.vertices, static_cast<const std::vector<Vec3>*>(&x)}) {
+      const auto direct = vertex_curvatures(t, m.faces, *points, mode);
+      const auto fast = table.evaluate(*points);
+      EXPECT_EQ(fast.kappa_m, direct.kappa_m);
+      EXPECT_EQ(fast.gaussian, direct.gaussian);
+    }
+  }
+}

@@ -122,7 +122,7 @@ std::vector<Vec3> stress_free_points(const config::CapsuleConfig& c, const mesh:
   return r.vertices;
 }
 
-Capsule make_capsule(const config::CapsuleConfig& c) {
+Capsule make_capsule(const config::CapsuleConfig& c, const std::vector<Capsule>& same) {
   Capsule cap;
   cap.mesh = initial_mesh(c);
   const auto mode = c.scheme == config::Scheme::loop    ? subdivision::Evaluation::loop
@@ -131,7 +131,13 @@ Capsule make_capsule(const config::CapsuleConfig& c) {
   const auto rule = c.quadrature == config::QuadratureChoice::three_point ? subdivision::Quadrature::three_point
                     : c.quadrature == config::QuadratureChoice::six_point ? subdivision::Quadrature::six_point
                                                                           : subdivision::Quadrature::barycentre;
-  cap.stencils = std::make_unique<subdivision::SurfaceStencils>(cap.mesh, mode, rule);
+  for (const Capsule& other : same)
+    if (other.stencils->mode() == mode && other.stencils->quadrature() == rule &&
+        other.mesh.vertices.size() == cap.mesh.vertices.size() && other.mesh.faces == cap.mesh.faces) {
+      cap.stencils = other.stencils;
+      break;
+    }
+  if (!cap.stencils) cap.stencils = std::make_shared<const subdivision::SurfaceStencils>(cap.mesh, mode, rule);
   cap.reference = stress_free_points(c, cap.mesh, *cap.stencils);
   const int nv = static_cast<int>(cap.mesh.vertices.size());
   const auto& bending_reference =

@@ -38,7 +38,9 @@ double evans_fung_rim_radius_for(config::LengthScale scale);
 struct Capsule {
   mesh::TriMesh mesh;  // connectivity and initial control points [a]
   std::vector<Vec3> reference;  // control points of the stress-free state [a]
-  std::unique_ptr<subdivision::SurfaceStencils> stencils;
+  // Topology-only (connectivity, scheme, quadrature): shared by every capsule built from the same
+  // control mesh connectivity (make_capsule's `same`), so 74 identical cells build one table.
+  std::shared_ptr<const subdivision::SurfaceStencils> stencils;
   std::unique_ptr<membrane::MembraneForces> forces;
   std::vector<Vec3> x;       // current control points [a]
   std::vector<Vec3> F;       // nodal forces on the fluid [mu shear rate a^2]
@@ -56,6 +58,8 @@ mesh::TriMesh initial_mesh(const config::CapsuleConfig& c);
 // for reference_shape = "initial".
 std::vector<Vec3> stress_free_points(const config::CapsuleConfig& c, const mesh::TriMesh& initial,
                                      const subdivision::SurfaceStencils& stencils);
-Capsule make_capsule(const config::CapsuleConfig& c);
+// `same`: the capsules built before; the first whose control mesh has the same connectivity, with
+// the same scheme and quadrature, lends its stencil table (they depend on nothing else).
+Capsule make_capsule(const config::CapsuleConfig& c, const std::vector<Capsule>& same = {});
 
 }  // namespace capsflow::sim

@@ -23,15 +23,29 @@ mesh::TriMesh refined(const mesh::TriMesh& m, subdivision::Evaluation mode, int 
 MembraneOutput::MembraneOutput(const std::filesystem::path& run_dir, const std::vector<Capsule>& capsules, long keep_up_to_step,
                                int refine)
     : series_(run_dir, keep_up_to_step), refine_(refine) {
-  for (const auto& c : capsules) {
-    topology_.push_back(std::make_unique<mesh::Topology>(c.mesh.faces, static_cast<int>(c.mesh.vertices.size())));
+  for (std::size_t k = 0; k < capsules.size(); ++k) {
+    const Capsule& c = capsules[k];
     reference_jets_.emplace_back();
     c.stencils->evaluate(c.reference, reference_jets_.back());  // the stress-free shape
-    if (refine_ > 0 && c.stencils->mode() != subdivision::Evaluation::paper) {
-      const mesh::TriMesh r = refined(c.mesh, c.stencils->mode(), refine_);
-      refined_topology_.push_back(std::make_unique<mesh::Topology>(r.faces, static_cast<int>(r.vertices.size())));
+    std::size_t same = 0;  // the first capsule with the same stencil table
+    while (same < k && capsules[same].stencils != c.stencils) ++same;
+    if (same < k) {
+      curvature_.push_back(curvature_[same]);
+      refined_topology_.push_back(refined_topology_[same]);
+      refined_curvature_.push_back(refined_curvature_[same]);
+      continue;
+    }
+    const auto mode = c.stencils->mode();
+    const mesh::Topology topology(c.mesh.faces, static_cast<int>(c.mesh.vertices.size()));
+    curvature_.push_back(std::make_shared<const subdivision::VertexCurvatureStencils>(topology, c.mesh.faces, mode));
+    if (refine_ > 0 && mode != subdivision::Evaluation::paper) {
+      const mesh::TriMesh r = refined(c.mesh, mode, refine_);
+      refined_topology_.push_back(std::make_shared<const mesh::Topology>(r.faces, static_cast<int>(r.vertices.size())));
+      refined_curvature_.push_back(
+          std::make_shared<const subdivision::VertexCurvatureStencils>(*refined_topology_.back(), r.faces, mode));
     } else {
       refined_topology_.push_back(nullptr);
+      refined_curvature_.push_back(nullptr);
     }
   }
 }
@@ -44,7 +58,7 @@ void MembraneOutput::write(long step, double t, const std::vector<Capsule>& caps
     s.name = fmt::format("capsule_{}", c);
     s.points = cap.x;
     s.triangles = cap.mesh.faces;
-    const auto curv = subdivision::vertex_curvatures(*topology_[c], cap.mesh.faces, cap.x, cap.stencils->mode());
+    const auto curv = curvature_[c]->evaluate(cap.x);
     std::vector<double> H(curv.kappa_m.size()), force_magnitude(cap.F.size());
     for (std::size_t i = 0; i < H.size(); ++i) H[i] = -curv.kappa_m[i];
     for (std::size_t i = 0; i < cap.F.size(); ++i) force_magnitude[i] = norm(cap.F[i]);
@@ -71,7 +85,7 @@ void MembraneOutput::write(long step, double t, const std::vector<Capsule>& caps
       fine.name = fmt::format("capsule_{}_refined", c);
       fine.points = subdivision::vertex_limits(*refined_topology_[c], r.faces, r.vertices, mode).position;
       fine.triangles = r.faces;
-      const auto k = subdivision::vertex_curvatures(*refined_topology_[c], r.faces, r.vertices, mode);
+      const auto k = refined_curvature_[c]->evaluate(r.vertices);
       std::vector<double> Hf(k.kappa_m.size());
       for (std::size_t i = 0; i < Hf.size(); ++i) Hf[i] = -k.kappa_m[i];
       fine.vertex_scalars = {{"mean_curvature", std::move(Hf)}, {"gaussian_curvature", k.gaussian}};

@@ -10,6 +10,7 @@
 #include "capsflow/io/membrane_series.hpp"
 #include "capsflow/mesh/tri_mesh.hpp"
 #include "capsflow/sim/capsule.hpp"
+#include "capsflow/subdivision/surface_geometry.hpp"
 
 namespace capsflow::sim {
 
@@ -26,11 +27,14 @@ class MembraneOutput {
 
  private:
   io::MembraneSeries series_;
-  std::vector<std::unique_ptr<mesh::Topology>> topology_;  // per capsule, built once
+  // Per capsule, built once and shared by the capsules that share a stencil table (the same
+  // connectivity and scheme): the curvature stencils of the control vertices.
+  std::vector<std::shared_ptr<const subdivision::VertexCurvatureStencils>> curvature_;
   std::vector<std::vector<subdivision::SurfaceJet>> reference_jets_;  // per capsule: the reference surface
   std::vector<subdivision::SurfaceJet> jets_;                         // scratch
   int refine_ = 0;
-  std::vector<std::unique_ptr<mesh::Topology>> refined_topology_;  // per capsule (refine > 0)
+  std::vector<std::shared_ptr<const mesh::Topology>> refined_topology_;  // per capsule (refine > 0), shared likewise
+  std::vector<std::shared_ptr<const subdivision::VertexCurvatureStencils>> refined_curvature_;
 };
 
 }  // namespace capsflow::sim

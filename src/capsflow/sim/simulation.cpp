@@ -116,7 +116,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
                   ib::support_half_width(ib::Kernel::peskin4) * grid_.hy) {
   std::size_t largest = 0;
   for (const auto& c : cfg.capsules) {
-    capsules_.push_back(make_capsule(c));
+    capsules_.push_back(make_capsule(c, capsules_));
     largest = std::max(largest, capsules_.back().x.size());
     marker_names_.push_back(fmt::format("capsule {} control point", capsules_.size() - 1));
     quadrature_names_.push_back(fmt::format("capsule {} quadrature point", capsules_.size() - 1));

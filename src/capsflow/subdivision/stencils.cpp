@@ -5,7 +5,7 @@
 namespace capsflow::subdivision {
 
 SurfaceStencils::SurfaceStencils(const mesh::TriMesh& mesh, Evaluation mode, Quadrature quadrature)
-    : mode_(mode), rule_(quadrature_rule(quadrature)), elements_(static_cast<int>(mesh.faces.size())) {
+    : mode_(mode), quadrature_(quadrature), rule_(quadrature_rule(quadrature)), elements_(static_cast<int>(mesh.faces.size())) {
   const mesh::Topology topo(mesh.faces, static_cast<int>(mesh.vertices.size()));
   if (mode != Evaluation::loop && has_adjacent_extraordinary_vertices(topo))
     throw ConfigError("the modified Loop rules need every edge to have a regular end; "

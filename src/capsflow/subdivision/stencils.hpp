@@ -24,6 +24,7 @@ class SurfaceStencils {
   // the surface weight is this times J = |a1 x a2|.
   double weight(int p) const { return rule_[p % points_per_element()].weight; }
   Evaluation mode() const { return mode_; }
+  Quadrature quadrature() const { return quadrature_; }
   // Elements that needed local subdivision (irregular, and in modified_loop
   // mode also those with an extraordinary vertex among their 12 points).
   int subdivided_elements() const { return subdivided_; }
@@ -40,6 +41,7 @@ class SurfaceStencils {
 
  private:
   Evaluation mode_;
+  Quadrature quadrature_;
   std::vector<QuadraturePoint> rule_;
   int elements_ = 0, subdivided_ = 0;
   std::vector<int> offset_, vertex_;

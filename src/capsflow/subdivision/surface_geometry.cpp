@@ -120,11 +120,12 @@ VertexLimits vertex_limits(const mesh::Topology& topo, const std::vector<mesh::F
   return out;
 }
 
-VertexCurvatures vertex_curvatures(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
-                                   const std::vector<Vec3>& control, Evaluation mode) {
+VertexCurvatureStencils::VertexCurvatureStencils(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
+                                                 Evaluation mode) {
   const int nv = topo.vertex_count();
-  VertexCurvatures out{std::vector<double>(static_cast<std::size_t>(nv)), std::vector<double>(static_cast<std::size_t>(nv))};
-  std::vector<mesh::Face> rotated = faces;
+  first_.reserve(static_cast<std::size_t>(nv) + 1);
+  first_.push_back(0);
+  std::vector<mesh::Face> rotated = faces;  // incident faces turned so that the vertex comes first
   const double near = std::pow(2.0, -14);
   for (int v = 0; v < nv; ++v) {
     const auto ring = topo.ring(v);
@@ -134,13 +135,30 @@ VertexCurvatures vertex_curvatures(const mesh::Topology& topo, const std::vector
       const int f = topo.face_of(v, ring[k]);
       rotated[f] = {v, ring[k], topo.opp(v, ring[k])};
       const double s = regular ? 0.0 : near;
-      const PointGeometry g = point_geometry(evaluate_jet(limit_stencil(topo, rotated, f, s, s, mode), control));
+      stencils_.push_back(limit_stencil(topo, rotated, f, s, s, mode));
       rotated[f] = faces[f];
-      out.kappa_m[v] += g.kappa_m / static_cast<double>(uses);
-      out.gaussian[v] += g.gaussian / static_cast<double>(uses);
+    }
+    first_.push_back(static_cast<int>(stencils_.size()));
+  }
+}
+
+VertexCurvatures VertexCurvatureStencils::evaluate(const std::vector<Vec3>& control) const {
+  const int nv = vertex_count();
+  VertexCurvatures out{std::vector<double>(static_cast<std::size_t>(nv)), std::vector<double>(static_cast<std::size_t>(nv))};
+  for (int v = 0; v < nv; ++v) {
+    const double uses = static_cast<double>(first_[v + 1] - first_[v]);
+    for (int k = first_[v]; k < first_[v + 1]; ++k) {
+      const PointGeometry g = point_geometry(evaluate_jet(stencils_[k], control));
+      out.kappa_m[v] += g.kappa_m / uses;
+      out.gaussian[v] += g.gaussian / uses;
     }
   }
   return out;
+}
+
+VertexCurvatures vertex_curvatures(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
+                                   const std::vector<Vec3>& control, Evaluation mode) {
+  return VertexCurvatureStencils(topo, faces, mode).evaluate(control);
 }
 
 }  // namespace capsflow::subdivision

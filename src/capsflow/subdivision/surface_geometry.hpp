@@ -69,4 +69,19 @@ struct VertexCurvatures {
 VertexCurvatures vertex_curvatures(const mesh::Topology& topo, const std::vector<mesh::Face>& faces,
                                    const std::vector<Vec3>& control, Evaluation mode);
 
+// The stencils vertex_curvatures evaluates, built once: they depend on the connectivity and the
+// scheme only, and building them (a local subdivision recursion at every vertex near an
+// extraordinary one) costs far more than evaluating them (measured: 17 s of a 74-cell snapshot
+// when rebuilt for every snapshot). evaluate() gives vertex_curvatures' result bitwise.
+class VertexCurvatureStencils {
+ public:
+  VertexCurvatureStencils(const mesh::Topology& topo, const std::vector<mesh::Face>& faces, Evaluation mode);
+  VertexCurvatures evaluate(const std::vector<Vec3>& control) const;
+  int vertex_count() const { return static_cast<int>(first_.size()) - 1; }
+
+ private:
+  std::vector<PointStencil> stencils_;  // vertex v: stencils_[first_[v]] .. stencils_[first_[v + 1] - 1]
+  std::vector<int> first_;
+};
+
 }  // namespace capsflow::subdivision
