@@ -376,6 +376,14 @@ TEST_F(Cli, AGridThatCannotFitInMemoryIsRefusedBeforeAllocating) {
   EXPECT_OUTPUT_HAS(capsflow("run --dry-run --out " + (dir / "small").string()), "memory   at least 8");  // 64^3 x 320 B
 }
 
+TEST_F(Cli, ABodyForceWithCapsulesIsRefusedNotDropped) {
+  // Only the fluid-only solver applies flow.body_force; a capsule run used to ignore it silently.
+  auto r = capsflow("run --dry-run --out " + (dir / "bf").string() + " --set flow.body_force=[1.0,0.0,0.0]");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_OUTPUT_HAS(r, "flow.body_force = [1.0, 0.0, 0.0] is applied only to runs without capsules so far");
+  EXPECT_FALSE(fs::exists(dir / "bf"));
+}
+
 TEST_F(Cli, CapsulesThatOverlapAtTheStartAreAConfigurationError) {
   auto same = capsflow("run --dry-run " + write("same.toml", "[[capsule]]\ncenter = [0.0, 0.0, 0.0]\n[[capsule]]\n"
                                                              "center = [0.0, 0.0, 0.0]\n"));

@@ -178,6 +178,12 @@ void check_cross_keys(const Config& cfg) {
   if (cfg.time.dt && *cfg.time.dt > cfg.time.t_end)
     problems.push_back(fmt::format("{}: time.dt = {} exceeds time.t_end = {}", origin("time", "dt"),
                                    format_real(*cfg.time.dt), format_real(cfg.time.t_end)));
+  // Only the fluid-only solver applies a body force; a run with capsules would drop it without a word.
+  if (const auto& b = cfg.flow.body_force; !cfg.capsules.empty() && (b[0] != 0 || b[1] != 0 || b[2] != 0))
+    problems.push_back(fmt::format("{}: flow.body_force = [{}, {}, {}] is applied only to runs without capsules so far; "
+                                   "with capsules it would be ignored: remove it (capsules in a pressure-driven "
+                                   "channel are not supported yet)",
+                                   origin("flow", "body_force"), format_real(b[0]), format_real(b[1]), format_real(b[2])));
   if (const int m = cfg.time.max_substeps; (m & (m - 1)) != 0)
     problems.push_back(fmt::format("{}: time.max_substeps = {} must be a power of two (1, 2, 4, 8, ...): the sub-steps "
                                    "double at each retry",

@@ -64,7 +64,8 @@ std::vector<SectionSpec> make_schema() {
                 {"initial", Kind::choice, "", "Initial flow: the shear flow u = (y, 0, 0), or rest with the walls started impulsively.",
                  Value{std::string("shear")}, {}, {"shear", "rest"}, std::nullopt, false, "", ""},
                 {"body_force", Kind::real3, "mu shear rate / a", "Uniform body force per volume (e.g. a pressure gradient driving Poiseuille flow).",
-                 Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt, false, "", ""}}});
+                 Value{Real3{0.0, 0.0, 0.0}}, {}, {}, std::nullopt, false, "",
+                 "Runs without capsules only: with capsules a nonzero value is refused (it would not be applied)."}}});
 
   s.push_back({"solver", false, "Numerical options of the fluid solver.",
                {{"fft_planning", Kind::choice, "", "FFTW planning: estimate (reproducible across processes) or measure (faster transforms, slower start).",
