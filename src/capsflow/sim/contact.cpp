@@ -83,7 +83,9 @@ int SurfaceSamples::nearest(const Vec3& p, double reach, double& dist2) const {
       }
     }
   };
-  const int r_max = static_cast<int>(std::ceil(reach / bin)) + 1;
+  // A bin r rings away is at least (r - 1) bins from p along some axis: beyond the ring where that
+  // exceeds the reach nothing is accepted (the hair of 1e-9 covers the round-off of binning p).
+  const int r_max = static_cast<int>(std::ceil(reach * (1 + 1e-9) / bin));
   for (int r = 0; r <= r_max; ++r) {
     // Chebyshev ring r around k: bins with max(|i - k|) = r, clipped to the grid.
     const int x0 = std::max(0, k[0] - r), x1 = std::min(nb[0] - 1, k[0] + r);
