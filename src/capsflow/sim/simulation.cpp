@@ -347,13 +347,15 @@ bool Simulation::retry_finer(const io::Checkpoint& snapshot) {
 }
 
 void Simulation::restore_step_recovery(const io::Checkpoint& c) {
-  std::array<double, 4> r{1.0, 0.0, -1.0, 1.0};  // checkpoints from before the retries: whole steps
+  // Checkpoints from before the retries: whole steps; from before the retry count (4 values): 0 retries.
+  std::array<double, 5> r{1.0, 0.0, -1.0, 1.0, 0.0};
   for (const auto& [name, a] : c.arrays)
-    if (name == "step_recovery" && a.size() == r.size()) std::copy(a.begin(), a.end(), r.begin());
+    if (name == "step_recovery" && (a.size() == 4 || a.size() == 5)) std::copy(a.begin(), a.end(), r.begin());
   apply_substeps(static_cast<int>(r[0]));  // the restored histories belong to this step length
   substep_window_left_ = static_cast<long>(r[1]);
   retried_from_step_ = static_cast<long>(r[2]);
   retried_substeps_ = static_cast<int>(r[3]);
+  retries_ = static_cast<long>(r[4]);
 }
 
 fluid::FluidDiagnostics Simulation::fluid_diagnostics() const { return fluid::diagnose(grid_, flow(), t_); }
@@ -469,8 +471,9 @@ void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerpri
   set_values(slot([] { return std::string("volume_correction_shift"); }), volume_correction_.cumulative_shift());
   set_values(slot([] { return std::string("separation_shift"); }), separation_.cumulative_shift());
   set_values(slot([] { return std::string("step_recovery"); }),
-             std::array<double, 4>{static_cast<double>(substeps_), static_cast<double>(substep_window_left_),
-                                   static_cast<double>(retried_from_step_), static_cast<double>(retried_substeps_)});
+             std::array<double, 5>{static_cast<double>(substeps_), static_cast<double>(substep_window_left_),
+                                   static_cast<double>(retried_from_step_), static_cast<double>(retried_substeps_),
+                                   static_cast<double>(retries_)});
   const fluid::FlowField& f = flow();
   set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
   set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
@@ -585,7 +588,7 @@ void Simulation::start_from(const io::Checkpoint& c, const std::string& source) 
     if (name == "simulation") a[0] = dt_;
     if (name.size() > 9 && name.compare(name.size() - 9, 9, "_has_prev") == 0) a.assign(1, 0.0);
     if (name == "ns_state") a = {0.0, t0, steps0};
-    if (name == "step_recovery") a = {1.0, 0.0, -1.0, 1.0};
+    if (name == "step_recovery") a = {1.0, 0.0, -1.0, 1.0, 0.0};
   }
   restore_state(same_step);
 }

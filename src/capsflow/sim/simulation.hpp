@@ -202,7 +202,7 @@ class Simulation {
   int substeps_ = 1;               // sub-steps per step (retry_finer)
   long substep_window_left_ = 0;   // steps still to take at substeps_ before halving them
   long substep_window_ = 0;        // time.substep_window in steps
-  long retries_ = 0;               // retry_finer calls that went on (this process)
+  long retries_ = 0;               // retry_finer calls that went on (this run, resumes included)
   long retried_from_step_ = -1;    // the state the last retry went back to, and its sub-steps
   int retried_substeps_ = 1;
 };
