@@ -14,11 +14,19 @@ namespace {
 
 constexpr int max_width = 4;
 
-// Nodes touched by one marker along one axis, with their weights.
+// Nodes touched by one marker along one axis, with their weights and their indices wrapped into
+// the periodic lattice once (a modulo per node in the inner loops cost more than the weights).
 struct Stencil1D {
   int first = 0, count = 0;
   double w[max_width + 1];
+  int node[max_width + 1];
 };
+
+int wrap(int i, const Axis& a) {
+  if (!a.periodic) return i;
+  i %= a.n;
+  return i < 0 ? i + a.n : i;
+}
 
 // Support of phi((x - node)/h): nodes with |x - node| < half_width h.
 Stencil1D stencil_1d(const Axis& a, Kernel kernel, double x, int p, int axis, const std::string& what) {
@@ -28,19 +36,16 @@ Stencil1D stencil_1d(const Axis& a, Kernel kernel, double x, int p, int axis, co
   st.first = static_cast<int>(std::floor(s - hw)) + 1;
   const int last = static_cast<int>(std::ceil(s + hw)) - 1;
   st.count = last - st.first + 1;
-  for (int m = 0; m < st.count; ++m) st.w[m] = kernel_value(kernel, s - (st.first + m));
+  for (int m = 0; m < st.count; ++m) {
+    st.w[m] = kernel_value(kernel, s - (st.first + m));
+    st.node[m] = wrap(st.first + m, a);
+  }
   if (!a.periodic && (st.first < 0 || last > a.n - 1))
     throw NumericalError(fmt::format(
         "{} {} at {} = {:.6g} is within the kernel half-width ({} grid spacings) of a wall: the immersed boundary "
         "would reach through it (refine the grid, or keep capsules further from the walls)",
         what, p, "xyz"[axis], x, hw));
   return st;
-}
-
-int wrap(int i, const Axis& a) {
-  if (!a.periodic) return i;
-  i %= a.n;
-  return i < 0 ? i + a.n : i;
 }
 
 struct Stencil3D {
@@ -75,13 +80,13 @@ void spread(const Lattice& L, Kernel kernel, const std::vector<Vec3>& points, co
       const Stencil3D& s = st[p];
       const double f = values[p] * inv_volume;
       for (int b = 0; b < s.y.count; ++b) {
-        const int j = wrap(s.y.first + b, L.y);
+        const int j = s.y.node[b];
         if (j < j0 || j >= j1) continue;
         for (int a = 0; a < s.x.count; ++a) {
-          const int i = wrap(s.x.first + a, L.x);
+          const int i = s.x.node[a];
           const double fy = f * s.y.w[b] * s.x.w[a];
           double* row = field + L.index(j, i, 0);
-          for (int c = 0; c < s.z.count; ++c) row[wrap(s.z.first + c, L.z)] += fy * s.z.w[c];
+          for (int c = 0; c < s.z.count; ++c) row[s.z.node[c]] += fy * s.z.w[c];
         }
       }
     }
@@ -92,18 +97,22 @@ void interpolate(const Lattice& L, Kernel kernel, const double* field, const std
                  std::vector<double>& out, const std::string& what) {
   const int np = static_cast<int>(points.size());
   out.resize(static_cast<std::size_t>(np));
-  for (int p = 0; p < np; ++p) stencil_3d(L, kernel, points[p], p, what);  // validate first (throws)
+  // The stencils once, validated outside the parallel region (throws), as in spread.
+  static thread_local std::vector<Stencil3D> buffer;
+  buffer.resize(static_cast<std::size_t>(np));
+  std::vector<Stencil3D>& st = buffer;
+  for (int p = 0; p < np; ++p) st[p] = stencil_3d(L, kernel, points[p], p, what);
 #pragma omp parallel for schedule(static)
   for (int p = 0; p < np; ++p) {
-    const Stencil3D s = stencil_3d(L, kernel, points[p], p, what);
+    const Stencil3D& s = st[p];
     double sum = 0;
     for (int b = 0; b < s.y.count; ++b) {
-      const int j = wrap(s.y.first + b, L.y);
+      const int j = s.y.node[b];
       for (int a = 0; a < s.x.count; ++a) {
-        const int i = wrap(s.x.first + a, L.x);
+        const int i = s.x.node[a];
         const double* row = field + L.index(j, i, 0);
         double zsum = 0;
-        for (int c = 0; c < s.z.count; ++c) zsum += row[wrap(s.z.first + c, L.z)] * s.z.w[c];
+        for (int c = 0; c < s.z.count; ++c) zsum += row[s.z.node[c]] * s.z.w[c];
         sum += s.y.w[b] * s.x.w[a] * zsum;
       }
     }
