@@ -43,7 +43,11 @@ double memory_needed(const config::Config& cfg) {
   for (const auto n : cfg.grid.cells) cells *= static_cast<double>(n);
   const bool variable = std::any_of(cfg.capsules.begin(), cfg.capsules.end(), [](const auto& c) { return c.viscosity_ratio != 1.0; });
   const double krylov = variable ? (cfg.solver.krylov_restart + 4) * bytes_per_krylov_field : 0.0;
-  return cells * (bytes_per_cell + krylov);
+  // The state after the last output, kept to take an unstable step again (time.on_instability):
+  // velocity and pressure, and for Navier-Stokes the advection history.
+  const bool retries = !cfg.capsules.empty() && cfg.time.on_instability == config::InstabilityAction::substep;
+  const double snapshot = retries ? (cfg.flow.Re > 0 ? 7.0 : 4.0) * sizeof(double) : 0.0;
+  return cells * (bytes_per_cell + krylov + snapshot);
 }
 
 std::optional<double> memory_available() {

@@ -371,9 +371,11 @@ TEST_F(Cli, AGridThatCannotFitInMemoryIsRefusedBeforeAllocating) {
   EXPECT_FALSE(fs::exists(dir / "huge"));
   auto plan = capsflow("run --dry-run --out " + (dir / "plan").string() + " --set grid.cells=[4096,4096,4096]");
   EXPECT_EQ(plan.code, 0) << plan.output;
-  EXPECT_OUTPUT_HAS(plan, "memory   at least 2");  // 6.9e10 cells x 320 B: 22 TB
+  EXPECT_OUTPUT_HAS(plan, "memory   at least 2");  // 6.9e10 cells x 352 B (320 + the retry snapshot's 4 doubles): 24 TB
   EXPECT_OUTPUT_HAS(plan, "refuses this grid on this machine");
-  EXPECT_OUTPUT_HAS(capsflow("run --dry-run --out " + (dir / "small").string()), "memory   at least 8");  // 64^3 x 320 B
+  EXPECT_OUTPUT_HAS(capsflow("run --dry-run --out " + (dir / "small").string()), "memory   at least 92.3 MB");  // 64^3 x 352 B
+  EXPECT_OUTPUT_HAS(capsflow("run --dry-run --out " + (dir / "stop").string() + " --set time.on_instability=stop"),
+                    "memory   at least 83.9 MB");  // 64^3 x 320 B: no snapshot to keep
 }
 
 TEST_F(Cli, ABodyForceWithCapsulesIsRefusedNotDropped) {
