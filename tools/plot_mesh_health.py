@@ -7,12 +7,14 @@ Usage:
   /usr/bin/python3 tools/plot_mesh_health.py RUN [RUN ...] [--label NAME ...] [--out PNG]
 
 Each RUN is a run directory (its capsules.csv is read: columns min_angle, max_curvature,
-max_tension and volume, docs/output.md). --label names the runs in the legend (default: the
-directory's name). Output: --out, default RUN/plots/mesh_health.png of the first run.
+max_tension and volume, docs/output.md). The steps that went unstable and were taken again in
+sub-steps (the "retry N: ... (t = T)" lines of RUN/log.txt, time.on_instability) are marked on
+each curve with a cross. --label names the runs in the legend (default: the directory's name). Output: --out, default RUN/plots/mesh_health.png of the first run.
 Uses Debian's python3-numpy and python3-matplotlib (Agg backend, no display).
 """
 import argparse
 import os
+import re
 
 import matplotlib
 
@@ -39,6 +41,19 @@ def worst_per_row(csv):
     return times, np.array(rows)
 
 
+def retry_times(log):
+    """The times of the steps a run took again in sub-steps (its log's retry lines); [] without a log."""
+    if not os.path.exists(log):
+        return []
+    times = []
+    with open(log) as f:
+        for line in f:
+            m = re.search(r"  retry \d+: the run went unstable at step \d+ \(t = ([-+0-9.eE]+)\)", line)
+            if m:
+                times.append(float(m.group(1)))
+    return times
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("runs", nargs="+", help="run directories")
@@ -51,8 +66,11 @@ def main():
     for k, run in enumerate(a.runs):
         t, w = worst_per_row(os.path.join(run, "capsules.csv"))
         label = a.label[k] if k < len(a.label) else os.path.basename(os.path.normpath(run))
+        retries = np.array(retry_times(os.path.join(run, "log.txt")))
         for j in range(4):
-            ax[j].plot(t, w[:, j], lw=1, label=label)
+            line, = ax[j].plot(t, w[:, j], lw=1, label=label if not len(retries) else f"{label} ({len(retries)} retries x)")
+            if len(retries):
+                ax[j].plot(retries, np.interp(retries, t, w[:, j]), "x", ms=4, color=line.get_color())
     for j in range(4):
         ax[j].set_title(titles[j], fontsize=10)
         ax[j].set_xlabel("shear-rate time")
