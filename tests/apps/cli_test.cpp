@@ -352,7 +352,8 @@ TEST_F(Cli, AnUnstableStepIsTakenAgainInSubSteps) {
   // dt = 0.3 with no output before the end: the trouble comes back each time the sub-steps are
   // halved, and the state to go back to is still the start, so each retry from it is finer (2, 4,
   // 8) until time.max_substeps = 8 is passed: then it stops.
-  auto hopeless = capsflow("run --out " + (dir / "hopeless").string() + common + " --set time.dt=0.3 --set output.every=100");
+  auto hopeless = capsflow("run --out " + (dir / "hopeless").string() + common +
+                           " --set time.dt=0.3 --set output.every=100 --set time.max_substeps=8");
   EXPECT_EQ(hopeless.code, 4) << hopeless.output;
   EXPECT_OUTPUT_HAS(hopeless, "retried with up to 8 sub-steps per step (time.max_substeps = 8) without getting past it");
   EXPECT_NE(read(dir / "hopeless" / "log.txt").find("on with 8 sub-steps per step"), std::string::npos);

@@ -102,7 +102,7 @@ struct TimeConfig {
   std::optional<double> dt;   // [1/shear rate]; nullopt = automatic estimate
   double max_volume_change = 0.05;  // relative; 0 = no check
   InstabilityAction on_instability = InstabilityAction::substep;  // sim::Simulation::retry_finer
-  int max_substeps = 8;       // a power of two
+  int max_substeps = 32;      // a power of two
   double substep_window = 1.0;  // [1/shear rate] at the finer step before the coarser is tried again
 };
 

@@ -102,7 +102,8 @@ std::vector<SectionSpec> make_schema() {
                  Value{std::string("substep")}, {}, {"stop", "substep"}, std::nullopt, false, "",
                  "Each retry is logged. After time.substep_window without trouble the sub-steps halve again, back to one; a retry beyond time.max_substeps stops the run on the error (docs/suspension.md, \"Instabilities\")."},
                 {"max_substeps", Kind::integer, "", "Most sub-steps per step after retries (a power of two); 1: never retry.",
-                 Value{std::int64_t{8}}, closed(1, 1024), {}, std::nullopt, false, "", ""},
+                 Value{std::int64_t{32}}, closed(1, 1024), {}, std::nullopt, false, "",
+                 "The 74-cell example needed up to 8 in its first 130 shear-rate times (docs/suspension.md); a window at 32 costs 32 steps' work per step, which is still cheaper than a run that stops."},
                 {"substep_window", Kind::real, "1/shear rate",
                  "Time run at the finer step after a retry before the sub-steps are halved again.",
                  Value{1.0}, positive(), {}, std::nullopt, false, "", ""}}});
