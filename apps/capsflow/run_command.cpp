@@ -508,7 +508,11 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
       throw ConfigError(fmt::format("--set {}: only time.t_end can change when resuming (to extend the run)", o));
   const config::Config cfg = config::build(config::load_file(dir.file("config.toml"), overrides));
   const io::CheckpointRead ck = io::read_latest_checkpoint(dir.path());
-  if (ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint())
+  // A run directory of an earlier capsflow lacks the keys added since: its checkpoint carries the
+  // fingerprint of the values its config.toml gives, and the new keys take their defaults.
+  const bool earlier = ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint() &&
+                       ck.checkpoint.fingerprint == cfg.resolved.continuation_fingerprint_of_given();
+  if (ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint() && !earlier)
     throw ConfigError(fmt::format("checkpoint {} was written by another configuration than {} (fingerprints {} and {}); "
                                   "it cannot be resumed under this one",
                                   ck.file.string(), dir.file("config.toml").string(), ck.checkpoint.fingerprint,
@@ -521,6 +525,11 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   log.write(fmt::format("resume from {} (step {}, t = {}), {} OpenMP threads", ck.file.filename().string(), ck.checkpoint.step,
                         ck.checkpoint.t, threads));
   for (const auto& skipped : ck.skipped) log.write("skipped damaged checkpoint: " + skipped);
+  if (earlier) {
+    std::string keys;
+    for (const auto& k : cfg.resolved.defaulted_keys()) keys += (keys.empty() ? "" : ", ") + k;
+    log.write("the run was started by an earlier capsflow; keys added since take their defaults: " + keys);
+  }
   if (!overrides.empty()) io::write_file_atomic(dir.file("config.toml"), cfg.resolved.to_toml());
   sim::Simulation s(cfg, threads, dt);
   s.restore_state(ck.checkpoint);

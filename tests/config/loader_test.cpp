@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "capsflow/core/error.hpp"
 
@@ -169,4 +170,32 @@ TEST(BuiltinDefault, HasOneDefaultCapsule) {
   const auto r = builtin_default();
   ASSERT_EQ(r.arrays.at("capsule").size(), 1u);
   EXPECT_EQ(std::get<std::int64_t>(r.find("capsule", "level", 0)->value), 4);
+}
+
+// A run directory's config.toml lists every key its capsflow knew; a later capsflow resumes it
+// with the keys added since at their defaults. The fingerprint of the given values is then the
+// one the earlier capsflow computed (the canonical lines of the keys it knew), and equals the full
+// one for a file that gives every key.
+TEST(Loader, FingerprintOfTheGivenValuesIgnoresKeysAddedSince) {
+  const std::string full = builtin_default().to_toml();
+  const auto whole = load_string(full, "config.toml");
+  EXPECT_TRUE(whole.defaulted_keys().empty());
+  EXPECT_EQ(whole.continuation_fingerprint_of_given(), whole.continuation_fingerprint());
+  // The same file as an earlier capsflow wrote it: without the three keys of the retries.
+  std::string earlier;
+  std::istringstream in(full);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("on_instability", 0) != 0 && line.rfind("max_substeps", 0) != 0 && line.rfind("substep_window", 0) != 0)
+      earlier += line + "\n";
+  const auto old = load_string(earlier, "config.toml");
+  EXPECT_EQ(old.defaulted_keys(), (std::vector<std::string>{"time.on_instability", "time.max_substeps", "time.substep_window"}));
+  EXPECT_EQ(old.continuation_fingerprint(), whole.continuation_fingerprint());  // the same values once defaulted
+  EXPECT_NE(old.continuation_fingerprint_of_given(), old.continuation_fingerprint());
+  std::string canonical_then;  // what the earlier capsflow hashed: the canonical lines of the keys it knew
+  std::istringstream lines(whole.canonical());
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("time.on_instability", 0) != 0 && line.rfind("time.max_substeps", 0) != 0 &&
+        line.rfind("time.substep_window", 0) != 0)
+      canonical_then += line + "\n";
+  EXPECT_EQ(old.canonical(true), canonical_then);
 }

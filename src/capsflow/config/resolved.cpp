@@ -61,11 +61,11 @@ std::string ResolvedConfig::to_toml() const {
   return out;
 }
 
-std::string ResolvedConfig::canonical() const {
+std::string ResolvedConfig::canonical(bool without_defaults) const {
   std::string out;
-  const auto emit = [&out](const SectionSpec& spec, const Table& table, const std::string& label) {
+  const auto emit = [&out, without_defaults](const SectionSpec& spec, const Table& table, const std::string& label) {
     for (const auto& key : spec.keys)
-      if (auto it = table.find(key.name); it != table.end())
+      if (auto it = table.find(key.name); it != table.end() && !(without_defaults && it->second.is_default))
         out += fmt::format("{}.{} = {}\n", label, key.name, toml_literal(it->second.value));
   };
   for (const auto& spec : schema()) {
@@ -92,11 +92,36 @@ std::string fnv1a_hex(const std::string& text) {
 
 std::string ResolvedConfig::fingerprint() const { return fnv1a_hex(canonical()); }
 
-std::string ResolvedConfig::continuation_fingerprint() const {
-  std::string text = canonical();
+namespace {
+std::string without_t_end(std::string text) {
   const std::size_t at = text.find("time.t_end = ");
   if (at != std::string::npos) text.erase(at, text.find('\n', at) - at + 1);
-  return fnv1a_hex(text);
+  return text;
+}
+}  // namespace
+
+std::string ResolvedConfig::continuation_fingerprint() const { return fnv1a_hex(without_t_end(canonical())); }
+
+std::string ResolvedConfig::continuation_fingerprint_of_given() const {
+  return fnv1a_hex(without_t_end(canonical(true)));
+}
+
+std::vector<std::string> ResolvedConfig::defaulted_keys() const {
+  std::vector<std::string> out;
+  for (const auto& spec : schema()) {
+    const auto add = [&](const Table& table, const std::string& label) {
+      for (const auto& key : spec.keys)
+        if (auto it = table.find(key.name); it != table.end() && it->second.is_default)
+          out.push_back(fmt::format("{}.{}", label, key.name));
+    };
+    if (spec.is_array) {
+      if (auto it = arrays.find(spec.name); it != arrays.end())
+        for (std::size_t i = 0; i < it->second.size(); ++i) add(it->second[i], fmt::format("{}[{}]", spec.name, i));
+    } else if (auto it = sections.find(spec.name); it != sections.end()) {
+      add(it->second, spec.name);
+    }
+  }
+  return out;
 }
 
 namespace {

@@ -35,13 +35,20 @@ struct ResolvedConfig {
 
   // "section.key = literal" lines in schema order (capsules as capsule[i].key):
   // the values alone, independent of file name, layout, comments and origins.
-  std::string canonical() const;
+  // without_defaults: only the values the configuration gives, not the defaults filled in.
+  std::string canonical(bool without_defaults = false) const;
   // 64-bit FNV-1a hash of canonical(), printed as 16 hex digits; a checkpoint
   // carries it so that it is never resumed under another configuration.
   std::string fingerprint() const;
   // The fingerprint without time.t_end: what a resumed run must share with
   // the run it continues (extending t_end is allowed).
   std::string continuation_fingerprint() const;
+  // The same over the values the configuration gives: for a run directory's config.toml (which
+  // lists every key its capsflow knew) the fingerprint that capsflow computed, so that a run
+  // started before keys were added resumes with them at their defaults (defaulted_keys()).
+  std::string continuation_fingerprint_of_given() const;
+  // "section.key" of the values filled in from the schema's defaults, in schema order.
+  std::vector<std::string> defaulted_keys() const;
 
   bool operator==(const ResolvedConfig& other) const;  // values only, not origins
 };
