@@ -158,7 +158,7 @@ TEST_F(Cli, CapsuleRunWritesTimeSeriesAndSummary) {
 TEST_F(Cli, FailedRunsLeaveASummary) {
   const fs::path out = dir / "bad";
   auto r = capsflow("run --out " + out.string() + " --set grid.cells=[32,32,32] --set domain.size=[8.0,8.0,8.0]"
-                    " --set capsule[0].level=3 --set time.dt=0.3 --set time.t_end=3.0");
+                    " --set capsule[0].level=3 --set time.dt=0.3 --set time.t_end=3.0 --set time.on_instability=stop");
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_OUTPUT_HAS(r, "unstable");
   EXPECT_NE(read(out / "summary.json").find("\"status\": \"failed\""), std::string::npos);
