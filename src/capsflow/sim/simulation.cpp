@@ -528,18 +528,14 @@ void Simulation::restore_state(const io::Checkpoint& c) {
 
 namespace {
 
-long capsules_in(const io::Checkpoint& c) {
-  long n = 0;
-  const auto has = [&](long k) {
-    const std::string name = fmt::format("capsule_{}_x", k);
-    return std::any_of(c.arrays.begin(), c.arrays.end(), [&](const auto& a) { return a.first == name; });
-  };
-  while (has(n)) ++n;
-  return n;
-}
-
 bool has_array(const io::Checkpoint& c, const std::string& name) {
   return std::any_of(c.arrays.begin(), c.arrays.end(), [&](const auto& a) { return a.first == name; });
+}
+
+long capsules_in(const io::Checkpoint& c) {
+  long n = 0;
+  while (has_array(c, fmt::format("capsule_{}_x", n))) ++n;
+  return n;
 }
 
 }  // namespace
