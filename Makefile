@@ -47,6 +47,8 @@ bench: build
 	    --benchmark_out_format=json $(BENCH_ARGS)
 	build/release/bench/step_bench --benchmark_out=build/release/bench/step_bench.json \
 	    --benchmark_out_format=json $(BENCH_ARGS)
+	/usr/bin/python3 bench/beside_busy_core.py --case '' --t-end 6
+	/usr/bin/python3 bench/beside_busy_core.py
 
 # Validation against the literature (docs/validation.md): resumable, VALIDATE_GROUPS to pick groups,
 # VALIDATE_FULL=1 adds the 128^3 resolution of the Fig. 8 study. Report: runs/validate/report.md.

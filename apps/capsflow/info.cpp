@@ -9,6 +9,7 @@
 #include "capsflow/config/schema.hpp"
 #include "capsflow/core/build_info.hpp"
 #include "commands.hpp"
+#include "wait_policy.hpp"
 
 namespace capsflow::app {
 
@@ -21,6 +22,7 @@ std::string info_text() {
   s += fmt::format("build           {}, {}, C++ {}\n", b.build_type, b.compiler, __cplusplus);
   s += fmt::format("openmp          {} (spec date), {} threads available, {} processors\n", _OPENMP,
                    omp_get_max_threads(), omp_get_num_procs());
+  s += fmt::format("openmp waiting  {}\n", wait_policy_in_effect());
   s += fmt::format("fftw            {}\n", fftw_version);
   s += fmt::format("hdf5            {}.{}.{}\n", h5_major, h5_minor, h5_release);
   s += fmt::format("eigen           {}.{}.{}\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);

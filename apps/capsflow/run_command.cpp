@@ -34,6 +34,7 @@
 #include "post_analysis.hpp"
 #include "signals.hpp"
 #include "commands.hpp"
+#include "wait_policy.hpp"
 
 namespace fs = std::filesystem;
 
@@ -452,8 +453,8 @@ int run_case(const RunOptions& opt) {
   const auto& b = build_info();
   log.write(fmt::format("capsflow {} (git {}), {}", b.version, b.git_revision, b.compiler));
   log.write("command: " + opt.command_line);
-  log.write(fmt::format("config {} (fingerprint {}), {} OpenMP threads", cfg.resolved.source,
-                        cfg.resolved.fingerprint(), threads));
+  log.write(fmt::format("config {} (fingerprint {}), {} OpenMP threads, waiting {}", cfg.resolved.source,
+                        cfg.resolved.fingerprint(), threads, wait_policy_in_effect()));
   for (const auto& w : dir.warnings()) log.write("warning: " + w);
   if (branch) log.write(branched);
   const auto elapsed = [&] {
@@ -522,8 +523,8 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   check_resumed_end(cfg.time.t_end, ck.checkpoint, dt);
   const int threads = apply_threads(threads_opt);
   io::RunLog log(dir.file("log.txt"), false);
-  log.write(fmt::format("resume from {} (step {}, t = {}), {} OpenMP threads", ck.file.filename().string(), ck.checkpoint.step,
-                        ck.checkpoint.t, threads));
+  log.write(fmt::format("resume from {} (step {}, t = {}), {} OpenMP threads, waiting {}", ck.file.filename().string(),
+                        ck.checkpoint.step, ck.checkpoint.t, threads, wait_policy_in_effect()));
   for (const auto& skipped : ck.skipped) log.write("skipped damaged checkpoint: " + skipped);
   if (earlier) {
     std::string keys;

@@ -24,8 +24,7 @@ struct Result {
   std::string output;  // stdout and stderr together
 };
 
-Result capsflow(const std::string& args) {
-  const std::string cmd = std::string(CAPSFLOW_EXE) + " " + args + " 2>&1";
+Result capsflow_command(const std::string& cmd) {
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return {-1, "popen failed"};
   std::string out;
@@ -33,6 +32,13 @@ Result capsflow(const std::string& args) {
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+Result capsflow(const std::string& args) { return capsflow_command(std::string(CAPSFLOW_EXE) + " " + args + " 2>&1"); }
+
+// The same with the OpenMP wait variables removed from the environment and `env` ("NAME=VALUE ...") added.
+Result capsflow_in(const std::string& env, const std::string& args) {
+  return capsflow_command("env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT " + env + " " + CAPSFLOW_EXE + " " + args + " 2>&1");
 }
 
 class Cli : public ::testing::Test {
@@ -85,6 +91,23 @@ TEST_F(Cli, VersionHelpInfo) {
   EXPECT_EQ(i.code, 0);
   for (const char* lib : {"git", "fftw-3", "hdf5", "openmp", "threads"}) EXPECT_OUTPUT_HAS(i, lib);
   EXPECT_NE(capsflow("").code, 0) << "no subcommand must not succeed silently";
+}
+
+// Spinning OpenMP threads halve the speed beside a busy core (apps/capsflow/wait_policy.hpp):
+// capsflow waits passively unless the user chose a policy, and its log says which.
+TEST_F(Cli, ThreadsWaitPassivelyUnlessTheUserChoseAPolicy) {
+  auto i = capsflow_in("", "info");
+  EXPECT_EQ(i.code, 0);
+  EXPECT_OUTPUT_HAS(i, "openmp waiting  passive (OMP_WAIT_POLICY set by capsflow");
+  auto a = capsflow_in("OMP_WAIT_POLICY=active", "info");
+  EXPECT_OUTPUT_HAS(a, "openmp waiting  OMP_WAIT_POLICY=active (from the environment)");
+  auto s = capsflow_in("GOMP_SPINCOUNT=1000", "info");
+  EXPECT_OUTPUT_HAS(s, "openmp waiting  GOMP_SPINCOUNT=1000 (from the environment)");
+  auto r = capsflow_in("", "run --dry-run --threads 2 --out " + (dir / "r").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(read(dir / "r" / "log.txt").find("2 OpenMP threads, waiting passive (OMP_WAIT_POLICY set by capsflow"),
+            std::string::npos)
+      << read(dir / "r" / "log.txt");
 }
 
 TEST_F(Cli, TypoedKeyFails) {
