@@ -6,6 +6,7 @@
 // whose bin rings stop too early.
 #include "capsflow/sim/contact.hpp"
 
+#include <array>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -142,10 +143,13 @@ TEST(Contact, NearestSampleMatchesBruteForce) {
   sim::SurfaceSamples s;
   s.assign(*cap.stencils, jets);
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-2.5, 2.5);
-  for (int k = 0; k < 2000; ++k) {
-    const Vec3 p{u(rng), u(rng), u(rng)};
-    const double reach = 0.8;
+  std::uniform_real_distribution<double> u(-2.5, 2.5), shell(0.9, 1.15);
+  // Reaches below one bin (0.2 a here), of a few bins and beyond the box; half the points in a
+  // shell around the surface, where the column and z pruning decide which samples are looked at.
+  for (int k = 0; k < 8000; ++k) {
+    Vec3 p{u(rng), u(rng), u(rng)};
+    if (k % 2 == 1) p = Vec3{0.3, -0.2, 0.1} + (shell(rng) / norm(p)) * p;
+    const double reach = std::array<double, 4>{0.05, 0.3, 0.8, 5.0}[(k / 2) % 4];
     double d2 = 0;
     const int q = s.nearest(p, reach, d2);
     int brute = -1;
@@ -157,7 +161,10 @@ TEST(Contact, NearestSampleMatchesBruteForce) {
         brute = static_cast<int>(i);
       }
     }
-    ASSERT_EQ(q, brute) << "point " << k;
+    ASSERT_EQ(q, brute) << "point " << k << ", reach " << reach;
+    if (q >= 0) {
+      ASSERT_EQ(d2, best) << "point " << k;
+    }
   }
 }
 

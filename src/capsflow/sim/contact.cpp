@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace capsflow::sim {
 
@@ -71,9 +72,9 @@ int SurfaceSamples::nearest(const Vec3& p, double reach, double& dist2) const {
   if (x.empty() || box_distance2(p, lo, hi) > dist2) return -1;
   int k[3];
   for (int d = 0; d < 3; ++d) k[d] = static_cast<int>(std::floor((p[d] - lo[d]) / bin));
-  const auto visit = [&](int ix, int iy, int iz) {
-    const std::size_t b = (static_cast<std::size_t>(ix) * nb[1] + iy) * nb[2] + iz;
-    for (int e = bin_start[b]; e < bin_start[b + 1]; ++e) {
+  // The samples of bins z0..z1 of one (ix, iy) column lie contiguously in bin_points.
+  const auto visit_run = [&](std::size_t column, int z0, int z1) {
+    for (int e = bin_start[column + z0]; e < bin_start[column + z1 + 1]; ++e) {
       const int q = bin_points[e];
       const Vec3 r = p - x[q];
       const double d2 = dot(r, r);
@@ -90,13 +91,15 @@ int SurfaceSamples::nearest(const Vec3& p, double reach, double& dist2) const {
     // Chebyshev ring r around k: bins with max(|i - k|) = r, clipped to the grid.
     const int x0 = std::max(0, k[0] - r), x1 = std::min(nb[0] - 1, k[0] + r);
     const int y0 = std::max(0, k[1] - r), y1 = std::min(nb[1] - 1, k[1] + r);
+    const int zr0 = std::max(0, k[2] - r), zr1 = std::min(nb[2] - 1, k[2] + r);
     for (int ix = x0; ix <= x1; ++ix)
       for (int iy = y0; iy <= y1; ++iy) {
+        const std::size_t column = (static_cast<std::size_t>(ix) * nb[1] + iy) * nb[2];
         if (std::abs(ix - k[0]) == r || std::abs(iy - k[1]) == r) {
-          for (int iz = std::max(0, k[2] - r); iz <= std::min(nb[2] - 1, k[2] + r); ++iz) visit(ix, iy, iz);
-        } else {
-          if (k[2] - r >= 0 && k[2] - r < nb[2]) visit(ix, iy, k[2] - r);
-          if (r > 0 && k[2] + r >= 0 && k[2] + r < nb[2]) visit(ix, iy, k[2] + r);
+          if (zr0 <= zr1) visit_run(column, zr0, zr1);  // on the ring's faces: the whole z extent, one run
+        } else {                        // inside the faces only the ring's two z ends are new
+          if (k[2] - r >= 0 && k[2] - r < nb[2]) visit_run(column, k[2] - r, k[2] - r);
+          if (r > 0 && k[2] + r >= 0 && k[2] + r < nb[2]) visit_run(column, k[2] + r, k[2] + r);
         }
       }
     // Every bin not yet visited is at least r bins away along some axis.
@@ -127,21 +130,22 @@ int SurfaceSamples::tangent_gap(const Vec3& p, double range, double reach, doubl
     k0[a] = std::max(0, static_cast<int>(std::floor((p[a] - radius - lo[a]) / bin)));
     k1[a] = std::min(nb[a] - 1, static_cast<int>(std::floor((p[a] + radius - lo[a]) / bin)));
   }
+  if (k1[2] < k0[2]) return best;  // cannot happen (the nearest sample lies in the box), but guards the run below
   for (int ix = k0[0]; ix <= k1[0]; ++ix)
-    for (int iy = k0[1]; iy <= k1[1]; ++iy)
-      for (int iz = k0[2]; iz <= k1[2]; ++iz) {
-        const std::size_t b = (static_cast<std::size_t>(ix) * nb[1] + iy) * nb[2] + iz;
-        for (int e = bin_start[b]; e < bin_start[b + 1]; ++e) {
-          const int q = bin_points[e];
-          const Vec3 r = p - x[q];
-          if (dot(r, r) > radius * radius) continue;
-          const double t = dot(r, n[q]);
-          if (t > d || (t == d && q < best)) {  // ties: lowest index, for determinism
-            d = t;
-            best = q;
-          }
+    for (int iy = k0[1]; iy <= k1[1]; ++iy) {
+      // Bins k0[2]..k1[2] of this column: one contiguous run of bin_points.
+      const std::size_t column = (static_cast<std::size_t>(ix) * nb[1] + iy) * nb[2];
+      for (int e = bin_start[column + k0[2]]; e < bin_start[column + k1[2] + 1]; ++e) {
+        const int q = bin_points[e];
+        const Vec3 r = p - x[q];
+        if (dot(r, r) > radius * radius) continue;
+        const double t = dot(r, n[q]);
+        if (t > d || (t == d && q < best)) {  // ties: lowest index, for determinism
+          d = t;
+          best = q;
         }
       }
+    }
   return best;
 }
 
