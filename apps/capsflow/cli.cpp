@@ -9,6 +9,7 @@
 #include "capsflow/core/error.hpp"
 #include "bifurcate.hpp"
 #include "analyze_command.hpp"
+#include "mesh_command.hpp"
 #include "commands.hpp"
 #include "material_command.hpp"
 #include "surface_command.hpp"
@@ -177,6 +178,10 @@ int dispatch(int argc, const char* const* argv) {
   AnalyzeOptions analyze_opt;
   std::vector<double> analyze_window;
   auto* analyze = add_analyze_command(app, analyze_opt, analyze_window);
+  std::string mesh_source;
+  auto* mesh = app.add_subcommand("mesh", "Mesh health of every capsule in a checkpoint: smallest angles of the control and limit-point triangles");
+  mesh->add_option("RUN_DIR|CHECKPOINT", mesh_source, "Run directory (its newest intact checkpoint) or a checkpoint file in RUN/checkpoint/")
+      ->required();
 
   if (const auto unknown = unknown_command(app, argc, argv)) {
     std::cerr << *unknown << '\n';
@@ -214,6 +219,10 @@ int dispatch(int argc, const char* const* argv) {
     return run_bifurcate(bif_opt);
   }
   if (analyze->parsed()) return run_analyze(analyze_opt, analyze_window);
+  if (mesh->parsed()) {
+    std::cout << mesh_health_report(mesh_source);
+    return 0;
+  }
   if (material->parsed()) {
     std::cout << format_material(mat, material_test(mat), mat_json);
     return 0;

@@ -347,6 +347,39 @@ TEST_F(Cli, ABranchStartsFromAnotherRunsCheckpointWithOtherSettings) {
   EXPECT_OUTPUT_HAS(missing, "no such checkpoint file or run directory");
 }
 
+// `capsflow mesh`: the smallest angles of the control and limit-point triangles of each capsule in
+// a checkpoint, from the run directory or a checkpoint file, against those of the run's start.
+TEST_F(Cli, MeshReportsControlAndLimitAnglesOfACheckpoint) {
+  const std::string run = (dir / "r").string();
+  auto r = capsflow("run --out " + run + " --no-plots --threads 1 --set grid.cells=[16,16,16] --set domain.size=[8.0,8.0,8.0]"
+                    " --set capsule[0].level=2 --set time.dt=0.004 --set time.t_end=0.4 --set checkpoint.every=50");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto m = capsflow("mesh " + run);
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_OUTPUT_HAS(m, "(step 100, t = 0.4), 1 capsules");
+  EXPECT_OUTPUT_HAS(m, "capsule   control     limit   start control   start limit");
+  // The row of capsule 0: a level-2 icosphere starts with corner angles near 60 degrees whose limit
+  // points (on a smaller sphere, along the same rays) give nearly the same; 100 steps of shear at
+  // G = 0.1 change them a little, not to zero.
+  std::istringstream rows(m.output.substr(m.output.find("start limit\n") + 12));
+  int capsule = -1;
+  double control = 0, limit = 0, start_control = 0, start_limit = 0;
+  rows >> capsule >> control >> limit >> start_control >> start_limit;
+  EXPECT_EQ(capsule, 0) << m.output;
+  EXPECT_GT(start_control, 45.0);
+  EXPECT_NEAR(start_limit, start_control, 1.0);
+  EXPECT_GT(control, 0.5 * start_control);
+  EXPECT_NE(control, start_control) << "the sheared state must be read, not the start";
+  EXPECT_OUTPUT_HAS(m, "  median ");
+  // The same checkpoint named as a file: the same table.
+  auto f = capsflow("mesh " + (dir / "r" / "checkpoint" / "step_000000100.h5").string());
+  ASSERT_EQ(f.code, 0) << f.output;
+  EXPECT_EQ(f.output.substr(f.output.find('\n')), m.output.substr(m.output.find('\n')));
+  auto bad = capsflow("mesh " + (dir / "none").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_OUTPUT_HAS(bad, "neither a run directory nor a checkpoint file");
+}
+
 TEST_F(Cli, AnUnstableStepIsTakenAgainInSubSteps) {
   // dt = 0.1875 is 12 times the estimate: the first step moves a marker more than half a cell. The
   // run goes back to the state after its last output (the start), takes the steps in two halves
