@@ -102,3 +102,4 @@ add_test(NAME plot_diffusion COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR
          $<TARGET_FILE:capsflow> ${PROJECT_SOURCE_DIR}/tools/plot_diffusion.py)
 set_tests_properties(plot_diffusion PROPERTIES LABELS integration)
 capsflow_test(test_suspension_capsules LABEL unit SOURCES sim/suspension_test.cpp LIBS capsflow_sim)
+capsflow_test(test_allocation LABEL unit SOURCES sim/allocation_test.cpp LIBS capsflow_sim capsflow_config)

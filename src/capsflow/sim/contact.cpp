@@ -52,6 +52,10 @@ void SurfaceSamples::bin_samples(double area) {
     total *= static_cast<std::size_t>(nb[d]);
   }
   // Counting sort of the samples by bin.
+  // With room to spare when the box outgrows the bins: a deforming cell's box grows a little now and
+  // then, and each growth would otherwise reallocate inside the step.
+  if (bin_start.capacity() < total + 1) bin_start.reserve(2 * (total + 1));
+  if (scratch_.capacity() < total + 1) scratch_.reserve(2 * (total + 1));
   bin_start.assign(total + 1, 0);
   bin_points.resize(n_points);
   const auto bin_of = [&](const Vec3& p) {

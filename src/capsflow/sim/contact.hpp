@@ -29,7 +29,9 @@
 // thousand for the paper's 74 cells: negligible); the samples of each
 // capsule are binned once per check, and a sample is only tested against the
 // other capsule when it lies within `range` of that capsule's box.
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "capsflow/core/vec3.hpp"
@@ -78,6 +80,11 @@ double box_distance(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const 
 // and of Lz along z) that comes within `range` [a] of box a: the image of b's centre nearest to
 // a's and its eight neighbours, so that boxes straddling a period are covered. Positions are
 // never wrapped (capsules travel many periods in a long run), hence the nearest image first.
+// The neighbour lists of the repulsion and the separation are sized once for this many entries
+// (capsule images within range of a box: 10 to 30 in a dense suspension), so that a step does not
+// allocate when a cell meets more neighbours than before; beyond it a list grows as usual.
+inline std::size_t neighbour_list_capacity(std::size_t capsules) { return std::min<std::size_t>(9 * capsules, 64); }
+
 template <class Visit>
 void for_each_close_image(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b, double Lx, double Lz,
                           double range, Visit&& visit) {

@@ -94,6 +94,7 @@ void Repulsion::add(std::vector<Capsule>& capsules) {
     lo_.resize(n);
     hi_.resize(n);
     neighbours_.resize(n);
+    for (auto& list : neighbours_) list.reserve(neighbour_list_capacity(n));
     area_.resize(n);
     force_on_.resize(n);
     pushed_of_.resize(n);

@@ -26,6 +26,7 @@ void Separation::size_buffers(const std::vector<Capsule>& capsules) {
   dp_.resize(n);
   dx_.resize(n);
   neighbours_.resize(n);
+  for (auto& list : neighbours_) list.reserve(neighbour_list_capacity(n));
   stale_.assign(n, 1);
   moving_.assign(n, 0);
   near_.assign(n, 0);
@@ -45,6 +46,9 @@ void Separation::size_buffers(const std::vector<Capsule>& capsules) {
     dp_[c].resize(s.point_count());
     dx_[c].resize(capsules[c].x.size());
   }
+  // Bin every capsule once, so that a cell sampled for the first time later (when it first comes
+  // near another) finds its bins sized and the step does not allocate; stale_ keeps them redone.
+  for (std::size_t c = 0; c < n; ++c) sample(capsules[c], static_cast<int>(c));
 }
 
 // Positions and outward normals of the limit surface at the quadrature points (the x, x_1, x_2
