@@ -269,8 +269,10 @@ int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::Run
       if (!may_retry) throw;
       if (!s.retry_finer(since_output))
         throw NumericalError(fmt::format("{}; retried with up to {} sub-steps per step (time.max_substeps = {}) without "
-                                         "getting past it",
-                                         unstable.what(), s.finest_retry(), cfg.time.max_substeps));
+                                         "getting past it (if the retries in log.txt show the jump no smaller at finer "
+                                         "sub-steps, a control mesh has folded rather than the step being too long: "
+                                         "capsflow mesh {} gives each cell's smallest angles)",
+                                         unstable.what(), s.finest_retry(), cfg.time.max_substeps, dir.path().string()));
       log.write(fmt::format("retry {}: {}; back to step {} (t = {:.6g}), on with {} sub-steps per step for {} shear-rate "
                             "times (time.on_instability)",
                             s.retries(), unstable.what(), s.steps(), s.time(), s.substeps(), cfg.time.substep_window));

@@ -412,6 +412,7 @@ TEST_F(Cli, AnUnstableStepIsTakenAgainInSubSteps) {
                            " --set time.dt=0.3 --set output.every=100 --set time.max_substeps=8");
   EXPECT_EQ(hopeless.code, 4) << hopeless.output;
   EXPECT_OUTPUT_HAS(hopeless, "retried with up to 8 sub-steps per step (time.max_substeps = 8) without getting past it");
+  EXPECT_OUTPUT_HAS(hopeless, "a control mesh has folded rather than the step being too long: capsflow mesh ");
   EXPECT_NE(read(dir / "hopeless" / "log.txt").find("on with 8 sub-steps per step"), std::string::npos);
   auto odd = capsflow("run --dry-run --set time.max_substeps=6");
   EXPECT_EQ(odd.code, 2) << odd.output;
