@@ -10,3 +10,5 @@ target_link_libraries(step_bench PRIVATE capsflow_driver capsflow_options benchm
 add_executable(suspension_bench suspension_bench.cpp)
 target_link_libraries(suspension_bench PRIVATE capsflow_driver capsflow_options benchmark::benchmark OpenMP::OpenMP_CXX fmt::fmt)
 target_compile_definitions(suspension_bench PRIVATE CAPSFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(ib_mobility ib_mobility.cpp)
+target_link_libraries(ib_mobility PRIVATE capsflow_sim capsflow_options fmt::fmt)

@@ -2,7 +2,7 @@
 # make validate: the single-capsule validation runs of docs/validation.md
 # (coupling issue, items 1-4), then their report and figures.
 #
-#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 (default: all three)
+#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order (default: all four)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
 #
@@ -16,7 +16,7 @@ ROOT=${ROOT:-runs/validate}
 THREADS=${THREADS:-$(nproc)}
 mkdir -p "$ROOT"
 groups=("$@")
-[[ ${#groups[@]} -eq 0 ]] && groups=(sphere sphere_fine fig8)
+[[ ${#groups[@]} -eq 0 ]] && groups=(sphere sphere_fine fig8 ib_order)
 
 # run NAME CONFIG [--set k=v ...]
 run() {
@@ -52,9 +52,21 @@ for g in "${groups[@]}"; do
         run "fig8_$n" - --set "capsule[0].viscosity_ratio=2.0" --set flow.Re=0.01 --set time.t_end=5.0 \
           --set "grid.cells=[$n,$n,$n]" --set "capsule[0].base=$base" --set "capsule[0].level=$level" --set output.every=8
       done ;;
-    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8)" >&2; exit 2 ;;
+    ib_order)  # issue #20: the order of the steady D in h, per velocity correction, 32^3 - 96^3 / 5120
+      for v in none smoothing full; do
+        for G in 0.0125 0.025 0.05 0.1; do
+          for n in 32 48 64 96; do
+            run "ib_${v}_G${G}_$n" examples/single_sphere.toml --set "capsule[0].G=$G" --set time.t_end=6 \
+              --set "grid.cells=[$n,$n,$n]" --set "ib.velocity_correction=\"$v\"" --set output.every=16
+          done
+        done
+      done ;;
+    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order)" >&2; exit 2 ;;
   esac
 done
 
 /usr/bin/python3 tools/validation_report.py "$ROOT" --figures docs/figures > "$ROOT/report.md"
+if compgen -G "$ROOT/ib_*_G*" > /dev/null; then  # the ib_order group's table and figure
+  /usr/bin/python3 tools/ib_order_report.py "$ROOT" --figure docs/figures/validation_ib_order.png >> "$ROOT/report.md"
+fi
 echo "validate: report in $ROOT/report.md, figures in docs/figures/validation_*.png"

@@ -11,7 +11,8 @@ add_library(capsflow_io STATIC io/json_writer.cpp io/json_reader.cpp io/csv_tabl
   io/run_lock.cpp io/run_contents.cpp io/series_truncation.cpp)
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5 nlohmann_json::nlohmann_json)
 
-add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp mesh/quality.cpp)
+add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp mesh/quality.cpp
+  mesh/vertex_normals.cpp)
 target_link_libraries(capsflow_mesh PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
 
 # Random packing of capsules (the [suspension] section); below config, which
@@ -33,7 +34,7 @@ target_link_libraries(capsflow_subdivision PUBLIC capsflow_mesh Eigen3::Eigen PR
 add_library(capsflow_membrane STATIC membrane/forces.cpp membrane/tensions.cpp membrane/element_strain.cpp membrane/law_choice.cpp)
 target_link_libraries(capsflow_membrane PUBLIC capsflow_subdivision PRIVATE capsflow_options OpenMP::OpenMP_CXX)
 
-add_library(capsflow_ib STATIC ib/transfer.cpp ib/marker_transfer.cpp)
+add_library(capsflow_ib STATIC ib/transfer.cpp ib/marker_transfer.cpp ib/velocity_correction.cpp)
 target_link_libraries(capsflow_ib PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(fluid)
 
@@ -41,7 +42,8 @@ add_library(capsflow_analysis STATIC analysis/taylor_deformation.cpp analysis/mo
 target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE capsflow_options fmt::fmt)
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/simulation_state.cpp sim/capsule_rows.cpp
-  sim/contact.cpp sim/repulsion.cpp sim/volume_correction.cpp sim/separation.cpp)
+  sim/contact.cpp sim/repulsion.cpp sim/volume_correction.cpp sim/separation.cpp sim/sphere_mobility.cpp
+  sim/tangential_force_density.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)
 

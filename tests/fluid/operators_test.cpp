@@ -80,3 +80,48 @@ TEST(Operators, DivergenceOfASampledDivergenceFreeFieldIsSecondOrder) {
   std::printf("divergence of sampled field: %.3e -> %.3e (order %.2f)\n", e1, e2, std::log2(e1 / e2));
   EXPECT_GE(std::log2(e1 / e2), 1.8);
 }
+
+// sharpen(): u - beta sum_k delta_k^2 u with the undivided second differences. Catches a divided
+// difference (a factor 1/h^2), an axis left out, a wrong sign, the linear wall profile not kept
+// (the shear's ghost values), and the y wall levels overwritten.
+TEST(Operators, SharpenSubtractsBetaTimesTheUndividedSecondDifferences) {
+  const Grid g(8, 10, 6, 2.0, 2.5, 1.5);
+  const double beta = 0.3, kx = 2 * std::numbers::pi / g.lx, kz = 2 * std::numbers::pi / g.lz;
+  StaggeredVector u(g), out(g);
+  // x: the shear u = y plus a quadratic in y; y: a wave in x; z: a wave in z.
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const double y = g.y(Location::x_face, j);
+        u.x[g.index(j, i, k)] = y + 0.7 * y * y;
+        u.z[g.index(j, i, k)] = std::sin(kz * g.z(Location::z_face, k));
+      }
+  for (int j = 0; j <= g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) u.y[g.index(j, i, k)] = std::cos(kx * g.x(Location::y_face, i)) + j;
+  const double wall = 0.5 * g.ly + 0.7 * 0.25 * g.ly * g.ly;  // u.x at y = +-Ly/2 (the quadratic is even)
+  sharpen(g, u, -0.5 * g.ly + 0.7 * 0.25 * g.ly * g.ly, wall, beta, out);
+  for (int j = 1; j + 1 < g.ny; ++j)  // interior levels: the quadratic's second difference is 2 * 0.7 h^2
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        EXPECT_NEAR(out.x[c], u.x[c] - beta * 2 * 0.7 * g.hy * g.hy, 1e-13);
+        EXPECT_NEAR(out.z[c], u.z[c] * (1 - beta * 2 * (std::cos(kz * g.hz) - 1)), 1e-13);
+      }
+  for (int j = 0; j <= g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        const double wave = std::cos(kx * g.x(Location::y_face, i));
+        // The j term is linear in y: no second difference; the wall levels are copied.
+        const double expected = j == 0 || j == g.ny ? u.y[c] : u.y[c] - beta * wave * 2 * (std::cos(kx * g.hx) - 1);
+        EXPECT_NEAR(out.y[c], expected, 1e-13);
+      }
+  // The shear alone is kept exactly, next to the walls too (its ghost values are linear).
+  StaggeredVector shear(g);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) shear.x[g.index(j, i, k)] = g.y(Location::x_face, j);
+  sharpen(g, shear, -0.5 * g.ly, 0.5 * g.ly, beta, out);
+  for (std::size_t c = 0; c < shear.x.size(); ++c) EXPECT_NEAR(out.x[c], shear.x[c], 1e-14);
+}

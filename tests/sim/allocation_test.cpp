@@ -93,3 +93,12 @@ TEST(Allocation, SuspensionStepsWithContactAllocateNothing) {
   EXPECT_EQ(allocations_per_steps(cfg, 5, 20), 0);
   EXPECT_EQ(allocations_per_steps(cfg, 5, 20, 2), 0) << "on 2 threads";
 }
+
+TEST(Allocation, VelocityCorrectedStepsAllocateNothing) {
+  // Both corrections (ib/velocity_correction.hpp), one capsule and the 6-cell suspension on 2 threads.
+  EXPECT_EQ(allocations_per_steps(builtin({"ib.velocity_correction=\"smoothing\""}), 3, 10), 0);
+  EXPECT_EQ(allocations_per_steps(builtin({"ib.velocity_correction=\"full\""}), 3, 10), 0);
+  const auto cfg = config::build(config::load_file(CAPSFLOW_SOURCE_DIR "/examples/suspension_small.toml",
+                                                   {"time.t_end=10.0", "ib.velocity_correction=\"full\""}));
+  EXPECT_EQ(allocations_per_steps(cfg, 5, 20, 2), 0) << "on 2 threads";
+}

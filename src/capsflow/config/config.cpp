@@ -142,6 +142,7 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.correction.sweeps = static_cast<int>(rd.get<std::int64_t>("correction", "sweeps"));
   // One of the table's names (the schema's choices come from it).
   cfg.ib.kernel = ib::kernel_named(rd.get<std::string>("ib", "kernel")).value_or(ib::Kernel::peskin4);
+  cfg.ib.velocity_correction = parse_enum(rd.get<std::string>("ib", "velocity_correction"), velocity_correction_names);
   cfg.quality.min_angle_warning = rd.get<double>("quality", "min_angle_warning");
   cfg.quality.max_area_ratio_warning = rd.get<double>("quality", "max_area_ratio_warning");
   cfg.suspension.count = rd.get<std::int64_t>("suspension", "count");
@@ -297,6 +298,7 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"time.on_instability", enum_names(instability_action_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)},
           {"solver.viscous_scheme", enum_names(viscous_scheme_names)},
+          {"ib.velocity_correction", enum_names(velocity_correction_names)},
           {"output.fields", enum_names(field_region_names)}};
 }
 

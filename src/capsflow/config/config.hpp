@@ -165,9 +165,21 @@ struct CorrectionConfig {
   int sweeps = 4;                  // separation sweeps per step
 };
 
+// The membrane velocity's correction for the kernel's width (ib/velocity_correction.hpp): none
+// (the paper's plain interpolation), smoothing (the O(h^2) smoothing undone), full (and the O(h)
+// kink across the membrane).
+enum class VelocityCorrectionChoice { none, smoothing, full };
+inline constexpr std::array<EnumName<VelocityCorrectionChoice>, 3> velocity_correction_names{
+    {{"none", VelocityCorrectionChoice::none},
+     {"smoothing", VelocityCorrectionChoice::smoothing},
+     {"full", VelocityCorrectionChoice::full}}};
+
 // The immersed-boundary coupling (ib/kernels.hpp).
 struct IbConfig {
   ib::Kernel kernel = ib::Kernel::peskin4;
+  VelocityCorrectionChoice velocity_correction = VelocityCorrectionChoice::none;
+  bool sharpens_velocity() const { return velocity_correction != VelocityCorrectionChoice::none; }
+  bool adds_kink() const { return velocity_correction == VelocityCorrectionChoice::full; }
   // The kernel's half-width [grid spacings]: the wall layer no marker may enter is this times h_y.
   double half_width() const { return ib::support_half_width(kernel); }
 };

@@ -119,7 +119,18 @@ std::vector<SectionSpec> make_schema() {
                  "4-point function, support 4 h, the paper's) or peskin3 (Roma, Peskin & Berger's 3-point, support 3 h).",
                  Value{std::string(ib::kernel_table[0].name)}, {}, kernels, std::nullopt, false, "",
                  "Its half-width (2 h or 1.5 h) is the layer next to each wall that no marker may enter, which the "
-                 "repulsion, the separation and the packing keep the membranes out of (docs/coupling.md)."}}});
+                 "repulsion, the separation and the packing keep the membranes out of (docs/coupling.md)."},
+                {"velocity_correction", Kind::choice, "",
+                 "Correction of the interpolated membrane velocity for the kernel's width: none (the paper's plain "
+                 "interpolation), smoothing (undo the kernel's O(h^2) smoothing of the velocity), or full (also the O(h) "
+                 "kink of the velocity across the membrane). Plain, capsules deform too much: D +8 % at h = a/6.4, G = 0.025.",
+                 Value{std::string("none")}, {}, {"none", "smoothing", "full"}, std::nullopt, false, "",
+                 "smoothing: U = J(u - beta sum_k delta_k^2 u); full adds gamma h^2 / mu_bar times the spread tangential force "
+                 "interpolated at each marker (beta, gamma from the kernel: 0.524, 0.557 for peskin4; mu_bar = (1 + "
+                 "viscosity_ratio) / 2). Steady D at 64^3, G = 0.025: 1.6 % (smoothing) and 0.4 % (full) from its h -> 0 "
+                 "value, against 8 % with none. full makes stiff membranes stiffer in time: a Skalak cell with "
+                 "area_dilation = 10 at h = a/3 needed a quarter of the usual time step (the sub-step retries find it). "
+                 "ib/velocity_correction.hpp, docs/coupling.md."}}});
 
   s.push_back({"time", false, "Time stepping. Time is measured in units of 1/shear rate.",
                {{"t_end", Kind::real, "1/shear rate", "Simulated time at which the run stops.", Value{10.0},

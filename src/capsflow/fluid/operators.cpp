@@ -1,6 +1,4 @@
 #include "capsflow/fluid/operators.hpp"
-
-#include <algorithm>
 #include <cmath>
 
 namespace capsflow::fluid {
@@ -51,6 +49,20 @@ void gradient(const Grid& g, const RealArray& p, StaggeredVector& grad) {
 
 namespace {
 
+// The undivided second differences along x, y and z of a field on the centre levels in y (x- or
+// z-faces) at (j, i, k), with the wall values ub, ut through the ghosts 2 u_wall - f.
+struct SecondDifferences {
+  double x, y, z;
+};
+inline SecondDifferences centred_second_differences(const Grid& g, const RealArray& f, double ub, double ut, int j, int i,
+                                                    int k) {
+  const double fc = f[g.index(j, i, k)];
+  const double fb = j > 0 ? f[g.index(j - 1, i, k)] : 2 * ub - fc;
+  const double ft = j + 1 < g.ny ? f[g.index(j + 1, i, k)] : 2 * ut - fc;
+  return {f[g.index(j, up(i, g.nx), k)] - 2 * fc + f[g.index(j, dn(i, g.nx), k)], ft - 2 * fc + fb,
+          f[g.index(j, i, up(k, g.nz))] - 2 * fc + f[g.index(j, i, dn(k, g.nz))]};
+}
+
 // Lap of a field on the centre levels in y (x- or z-faces) with wall values ub, ut via ghosts.
 void laplacian_centred(const Grid& g, const RealArray& f, double ub, double ut, RealArray& lap) {
   const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
@@ -58,12 +70,20 @@ void laplacian_centred(const Grid& g, const RealArray& f, double ub, double ut, 
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
+        const SecondDifferences d = centred_second_differences(g, f, ub, ut, j, i, k);
+        lap[g.index(j, i, k)] = d.x * ihx2 + d.y * ihy2 + d.z * ihz2;
+      }
+}
+
+// One centre-level component (u or w) of sharpen().
+void sharpen_centred(const Grid& g, const RealArray& f, double ub, double ut, double beta, RealArray& out) {
+#pragma omp parallel for schedule(static) if (worth_threads(g))
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
         const std::size_t c = g.index(j, i, k);
-        const double fc = f[c];
-        const double fb = j > 0 ? f[g.index(j - 1, i, k)] : 2 * ub - fc;
-        const double ft = j + 1 < g.ny ? f[g.index(j + 1, i, k)] : 2 * ut - fc;
-        lap[c] = (f[g.index(j, up(i, g.nx), k)] - 2 * fc + f[g.index(j, dn(i, g.nx), k)]) * ihx2 +
-                 (ft - 2 * fc + fb) * ihy2 + (f[g.index(j, i, up(k, g.nz))] - 2 * fc + f[g.index(j, i, dn(k, g.nz))]) * ihz2;
+        const SecondDifferences d = centred_second_differences(g, f, ub, ut, j, i, k);
+        out[c] = f[c] - beta * (d.x + d.y + d.z);
       }
 }
 
@@ -87,6 +107,27 @@ void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, do
         lap.y[c] = (u.y[g.index(j, up(i, g.nx), k)] - 2 * f + u.y[g.index(j, dn(i, g.nx), k)]) * ihx2 +
                    (u.y[g.index(j + 1, i, k)] - 2 * f + u.y[g.index(j - 1, i, k)]) * ihy2 +
                    (u.y[g.index(j, i, up(k, g.nz))] - 2 * f + u.y[g.index(j, i, dn(k, g.nz))]) * ihz2;
+      }
+}
+
+void sharpen(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top, double beta,
+             StaggeredVector& out) {
+  sharpen_centred(g, u.x, u_wall_bottom, u_wall_top, beta, out.x);
+  sharpen_centred(g, u.z, 0.0, 0.0, beta, out.z);
+#pragma omp parallel for schedule(static) if (worth_threads(g))
+  for (int j = 0; j <= g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = g.index(j, i, k);
+        const double f = u.y[c];
+        if (j == 0 || j == g.ny) {
+          out.y[c] = f;
+          continue;
+        }
+        const double second = (u.y[g.index(j, up(i, g.nx), k)] - 2 * f + u.y[g.index(j, dn(i, g.nx), k)]) +
+                              (u.y[g.index(j + 1, i, k)] - 2 * f + u.y[g.index(j - 1, i, k)]) +
+                              (u.y[g.index(j, i, up(k, g.nz))] - 2 * f + u.y[g.index(j, i, dn(k, g.nz))]);
+        out.y[c] = f - beta * second;
       }
 }
 

@@ -23,6 +23,13 @@ void gradient(const Grid& g, const RealArray& p, StaggeredVector& grad);
 void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top,
                StaggeredVector& lap);
 
+// out = u - beta sum_k delta_k^2 u, delta_k^2 the undivided second difference along axis k (so
+// beta h_k^2 d^2/dx_k^2 on each axis), with the same wall values as laplacian(); y-component on
+// interior faces only (wall levels copied from u). It undoes the smoothing sum_k beta h_k^2 d^2/dx_k^2
+// that a kernel of second moment beta adds when it averages a field (ib/velocity_correction.hpp).
+void sharpen(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top, double beta,
+             StaggeredVector& out);
+
 // Advection in divergence form, Div(u u), on the faces (units shear rate^2 x length). Second order;
 // zero for the base shear; uses v = 0 on the walls (no flux through them).
 void advection(const Grid& g, const StaggeredVector& u, StaggeredVector& adv);

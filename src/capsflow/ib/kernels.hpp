@@ -38,11 +38,17 @@ struct KernelSpec {
   std::string_view name;  // the value of [ib] kernel
   double half_width;      // support half-width in grid spacings: phi(r) = 0 for |r| >= half_width
   std::string_view description;
+  // The velocity correction's two constants (ib/velocity_correction.hpp), properties of phi alone,
+  // which tests/ib/velocity_correction_test.cpp recomputes from it:
+  double second_moment;     // beta = sum_j (j - r)^2 phi(j - r), averaged over the shift r
+  // gamma = M / 2C - beta, averaged over sheet directions and shifts: M / 2C varies by +-2 % over
+  // oblique directions and is 6 % (peskin4) / 13 % (peskin3) smaller for a grid-aligned sheet.
+  double kink_coefficient;
 };
 
 inline constexpr std::array<KernelSpec, 2> kernel_table{{
-    {Kernel::peskin4, "peskin4", 2.0, "Peskin's 4-point function (support 4 h; the paper's)"},
-    {Kernel::peskin3, "peskin3", 1.5, "Roma, Peskin & Berger's 3-point function (support 3 h)"},
+    {Kernel::peskin4, "peskin4", 2.0, "Peskin's 4-point function (support 4 h; the paper's)", 0.5240, 0.5566},
+    {Kernel::peskin3, "peskin3", 1.5, "Roma, Peskin & Berger's 3-point function (support 3 h)", 0.2985, 0.3128},
 }};
 
 // The row of kernel k (every enumerator has one: tests/ib/transfer_test.cpp).

@@ -10,8 +10,11 @@
 #include <variant>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/fluid/operators.hpp"
 #include "capsflow/ib/transfer.hpp"
+#include "capsflow/ib/velocity_correction.hpp"
 #include "capsflow/membrane/element_strain.hpp"
+#include "capsflow/mesh/vertex_normals.hpp"
 #include "capsflow/sim/capsule_loop.hpp"
 #include "capsflow/sim/face_lattices.hpp"
 #include "capsflow/sim/marker_phase.hpp"
@@ -96,6 +99,18 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   force_errors_.resize(capsules_.size());
   force_sets_.resize(capsules_.size());
   velocity_sets_.resize(capsules_.size());
+  if (cfg.ib.sharpens_velocity()) sharpened_ = fluid::StaggeredVector(grid_);
+  if (cfg.ib.adds_kink()) {
+    tangential_density_.emplace(grid_);
+    marker_force_density_.resize(capsules_.size());
+    marker_normals_.resize(capsules_.size());
+    force_density_sets_.resize(capsules_.size());
+    for (std::size_t c = 0; c < capsules_.size(); ++c) {
+      marker_force_density_[c].resize(capsules_[c].x.size());
+      marker_normals_[c].resize(capsules_[c].x.size());
+      force_density_sets_[c] = &marker_force_density_[c];
+    }
+  }
   estimate_ = stable_time_step(cfg);
   const double dt0 = dt_override ? *dt_override : cfg.time.dt.value_or(estimate_.dt);
   total_steps_ = std::max(1L, static_cast<long>(std::ceil(cfg.time.t_end / dt0 - 1e-9)));
@@ -187,6 +202,12 @@ void Simulation::spread_forces() {
   }
   transfer_->locate(marker_sets_, marker_names_);
   transfer_->spread(force_sets_, {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()});  // y: skip the bottom wall level
+  if (!cfg_.ib.adds_kink()) return;
+  // The kink term's g_I at X^n (ib/velocity_correction.hpp, V1), with the control-mesh normals.
+  for_each_capsule(static_cast<int>(capsules_.size()), [this](int c) {
+    mesh::vertex_normals(capsules_[c].mesh.faces, capsules_[c].x, marker_normals_[c]);
+  });
+  tangential_density_->compute(*transfer_, marker_normals_, force_sets_, force_density_sets_);
 }
 
 // Blow-up checks on the forces just computed at X^n, before they reach the
@@ -247,11 +268,29 @@ void Simulation::solve_fluid() {
   krylov_total_ += r.iterations;
 }
 
-// U^n at the markers X^n located by spread_forces().
+// U^n at the markers X^n located by spread_forces(); with the velocity correction, (V1) of
+// ib/velocity_correction.hpp: the sharpened field interpolated, then the kink terms.
 void Simulation::interpolate_velocities() {
-  const auto& u = flow().u;
   for (std::size_t c = 0; c < capsules_.size(); ++c) velocity_sets_[c] = &capsules_[c].U;
-  transfer_->interpolate({u.x.data(), u.y.data() + grid_.plane(), u.z.data()}, velocity_sets_);
+  const fluid::StaggeredVector* u = &flow().u;
+  if (cfg_.ib.sharpens_velocity()) {
+    const double ly = grid_.ly;
+    fluid::sharpen(grid_, *u, base_.u_bottom(ly), base_.u_top(ly), ib::kernel_spec(cfg_.ib.kernel).second_moment,
+                   sharpened_);
+    u = &sharpened_;
+  }
+  transfer_->interpolate({u->x.data(), u->y.data() + grid_.plane(), u->z.data()}, velocity_sets_);
+  if (cfg_.ib.adds_kink()) add_kink_terms();
+}
+
+void Simulation::add_kink_terms() {
+  const double gamma = ib::kernel_spec(cfg_.ib.kernel).kink_coefficient;
+  const std::array<double, 3> spacing{grid_.hx, grid_.hy, grid_.hz};
+  for_each_capsule(static_cast<int>(capsules_.size()), [&](int c) {
+    Capsule& cap = capsules_[c];
+    ib::add_kink_term(gamma, spacing, 0.5 * (1.0 + cap.viscosity_ratio), marker_normals_[c], marker_force_density_[c],
+                      cap.U);
+  });
 }
 
 // X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1}), with the check that no marker moved more than

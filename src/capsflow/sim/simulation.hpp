@@ -50,6 +50,7 @@
 #include "capsflow/sim/indicator.hpp"
 #include "capsflow/sim/repulsion.hpp"
 #include "capsflow/sim/separation.hpp"
+#include "capsflow/sim/tangential_force_density.hpp"
 #include "capsflow/sim/volume_correction.hpp"
 
 namespace capsflow::sim {
@@ -212,6 +213,14 @@ class Simulation {
   std::optional<ib::MarkerTransfer> transfer_;  // the weights of every marker at X^n, for spreading and interpolation
   std::vector<const std::vector<Vec3>*> marker_sets_, force_sets_;  // per capsule: x and F (sized once)
   std::vector<std::vector<Vec3>*> velocity_sets_;                    // per capsule: U
+  // The velocity correction (ib/velocity_correction.hpp, cfg.ib.velocity_correction): the
+  // sharpened velocity field, and per capsule the spread force density interpolated at the
+  // markers and the control-mesh normals there (all sized once).
+  fluid::StaggeredVector sharpened_;
+  std::optional<TangentialForceDensity> tangential_density_;
+  std::vector<std::vector<Vec3>> marker_force_density_, marker_normals_;
+  std::vector<std::vector<Vec3>*> force_density_sets_;
+  void add_kink_terms();
   std::vector<std::exception_ptr> force_errors_;                     // per capsule: of the last compute_forces()
   std::vector<std::string> marker_names_;   // "capsule c control point", for error messages
   std::vector<std::string> quadrature_names_;  // "capsule c quadrature point" (indicator)

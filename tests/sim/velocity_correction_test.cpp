@@ -1,0 +1,143 @@
+// The velocity correction of the immersed boundary (ib/velocity_correction.hpp) at the coupling
+// layer: spread, Stokes solve, interpolate, as the step does. Catches: the kink's deficit not
+// being (M h / 2 mu) f_t (the theory the correction rests on), a correction that misses it or
+// acts on the normal force (which moves no fluid and must move no marker), kernel constants that
+// are not the kernel's, and a sphere's shape-mode mobilities that do not converge faster with the
+// correction than the first order they have without it.
+#include "capsflow/ib/velocity_correction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "capsflow/fluid/operators.hpp"
+#include "capsflow/fluid/stokes.hpp"
+#include "capsflow/ib/kernels.hpp"
+#include "capsflow/ib/marker_transfer.hpp"
+#include "capsflow/sim/face_lattices.hpp"
+#include "capsflow/sim/sphere_mobility.hpp"
+#include "capsflow/sim/tangential_force_density.hpp"
+
+using namespace capsflow;
+
+namespace {
+
+// sum_j (j - r)^2 phi(j - r), averaged over r in [0, 1).
+double mean_second_moment(ib::Kernel k) {
+  const int shifts = 4000;
+  double s = 0;
+  for (int q = 0; q < shifts; ++q) {
+    const double r = (q + 0.5) / shifts;
+    for (int j = -3; j <= 4; ++j) s += (j - r) * (j - r) * ib::kernel_value(k, j - r);
+  }
+  return s / shifts;
+}
+
+// The velocity at a flat periodic sheet y = y0 carrying the uniform force density f [force per
+// area], walls at rest at y = +-Ly/2: the interpolated one, plain or corrected.
+struct Sheet {
+  fluid::Grid grid{16, 32, 16, 2.0, 4.0, 2.0};
+  double y0 = 0.3371;
+  std::vector<Vec3> x, F, normals;
+  explicit Sheet(const Vec3& f) {
+    const int m = 32;  // markers per side: h / 2 apart
+    const double area = grid.lx * grid.lz / (m * m);
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) {
+        x.push_back({-1.0 + (a + 0.25) * grid.lx / m, y0, -1.0 + (b + 0.6) * grid.lz / m});
+        F.push_back(area * f);
+        normals.push_back({0, 1, 0});
+      }
+  }
+  Vec3 mean_velocity(ib::Kernel kernel, bool correct) const {
+    fluid::StokesSolver stokes(grid, fluid::StokesCoefficients{0.0, 1.0}, 1, fluid::Planning::estimate);
+    ib::Lattice lat[3];
+    sim::make_face_lattices(grid, lat);
+    ib::MarkerTransfer transfer({lat[0], lat[1], lat[2]}, kernel);
+    transfer.locate({&x}, {"sheet marker"});
+    fluid::StaggeredVector force(grid), u(grid), sharp(grid);
+    fluid::RealArray p(grid.size(fluid::Location::centre));
+    transfer.spread({&F}, {force.x.data(), force.y.data() + grid.plane(), force.z.data()});
+    stokes.solve_perturbation(force, u, p);
+    const auto& spec = ib::kernel_spec(kernel);
+    if (correct) fluid::sharpen(grid, u, 0.0, 0.0, spec.second_moment, sharp);
+    const auto& v = correct ? sharp : u;
+    std::vector<Vec3> U(x.size()), g(x.size());
+    transfer.interpolate({v.x.data(), v.y.data() + grid.plane(), v.z.data()}, {&U});
+    if (correct) {
+      sim::TangentialForceDensity density(grid);
+      density.compute(transfer, {normals}, {&F}, {&g});
+      ib::add_kink_term(spec.kink_coefficient, {grid.hx, grid.hy, grid.hz}, 1.0, normals, g, U);
+    }
+    Vec3 mean{0, 0, 0};
+    for (const Vec3& w : U) mean += w / static_cast<double>(U.size());
+    return mean;
+  }
+  // The sharp sheet's velocity per unit tangential force: u(y0) = (Ly/2 - y0)(Ly/2 + y0) / (mu Ly).
+  double exact() const { return (0.5 * grid.ly - y0) * (0.5 * grid.ly + y0) / grid.ly; }
+  // M for this sheet: the mean |j - j'| h between two points weighted by the kernel at y0 on the
+  // u-lattice (y at cell centres), in units of h.
+  double kink_moment(ib::Kernel k) const {
+    const double r = (y0 + 0.5 * grid.ly) / grid.hy - 0.5;
+    const int j0 = static_cast<int>(std::floor(r));
+    double M = 0;
+    for (int a = j0 - 3; a <= j0 + 4; ++a)
+      for (int b = j0 - 3; b <= j0 + 4; ++b) M += ib::kernel_value(k, a - r) * ib::kernel_value(k, b - r) * std::abs(a - b);
+    return M;
+  }
+};
+
+}  // namespace
+
+TEST(VelocityCorrection, KernelSecondMomentsAreTheTables) {
+  for (const auto& spec : ib::kernel_table) EXPECT_NEAR(mean_second_moment(spec.kernel), spec.second_moment, 5e-4) << spec.name;
+}
+
+TEST(VelocityCorrection, PlainInterpolationLagsAFlatSheetByTheKinkAndTheCorrectionRemovesIt) {
+  const Vec3 f{1.0, 0.0, 0.5};
+  const Sheet sheet(f);
+  for (const auto& spec : ib::kernel_table) {
+    const double h = sheet.grid.hy, exact = sheet.exact();
+    const Vec3 plain = sheet.mean_velocity(spec.kernel, false), corrected = sheet.mean_velocity(spec.kernel, true);
+    // The deficit of the plain interpolation is the tent averaged over the two kernels (J1 of the header).
+    const double deficit = exact - plain.x / f.x, predicted = 0.5 * sheet.kink_moment(spec.kernel) * h;
+    EXPECT_NEAR(deficit / predicted, 1.0, 0.02) << spec.name << ": deficit " << deficit << ", predicted " << predicted;
+    EXPECT_NEAR(plain.z / f.z, plain.x / f.x, 1e-12) << spec.name;
+    // With the correction, what is left is the spread of M / 2C over directions: the table's
+    // constants are averages over directions, and a grid-aligned sheet has the smallest M (by 6 %
+    // for peskin4, 13 % for peskin3), so it is over-corrected by about that much.
+    const double left = exact - corrected.x / f.x;
+    EXPECT_LT(left, 0.0) << spec.name;
+    EXPECT_LT(std::abs(left), (spec.kernel == ib::Kernel::peskin4 ? 0.09 : 0.16) * deficit) << spec.name << ": plain " << plain.x << ", corrected " << corrected.x
+                                             << ", exact " << exact;
+    EXPECT_NEAR(corrected.z / f.z, corrected.x / f.x, 1e-12) << spec.name;
+    EXPECT_NEAR(plain.y, 0.0, 1e-12);
+    EXPECT_NEAR(corrected.y, 0.0, 1e-12);
+  }
+}
+
+TEST(VelocityCorrection, ANormalForceOnAFlatSheetMovesNoMarker) {
+  const Sheet sheet(Vec3{0.0, 2.0, 0.0});  // balanced by the pressure jump: no flow
+  for (const auto& spec : ib::kernel_table)
+    for (bool correct : {false, true}) {
+      const Vec3 U = sheet.mean_velocity(spec.kernel, correct);
+      EXPECT_LT(norm(U), 1e-12) << spec.name << (correct ? " corrected" : " plain");
+    }
+}
+
+TEST(VelocityCorrection, TheSphereShapeModesConvergeWithTheCorrectionAndNotWithout) {
+  // bench/ib_mobility gives the whole sequence (docs/coupling.md); here h = a/4.8 against a/9.6.
+  for (const auto& spec : ib::kernel_table) {
+    const sim::SphereMobility coarse = sim::sphere_mobility(48, 10.0, 4, spec.kernel);
+    const sim::SphereMobility fine = sim::sphere_mobility(96, 10.0, 4, spec.kernel);
+    const auto change = [](double a, double b) { return std::abs(a / b - 1.0); };
+    EXPECT_LT(change(coarse.normal_corrected, fine.normal_corrected), 0.025) << spec.name;
+    EXPECT_LT(change(coarse.tangential_corrected, fine.tangential_corrected), 0.025) << spec.name;
+    EXPECT_GT(change(coarse.normal, fine.normal), 0.05) << spec.name;
+    EXPECT_GT(change(coarse.tangential, fine.tangential), 0.15) << spec.name;
+    // And both end near the same h -> 0 values (the plain ones still 5-10 % low at 96^3).
+    EXPECT_GT(fine.normal_corrected, fine.normal) << spec.name;
+    EXPECT_GT(fine.tangential_corrected, fine.tangential) << spec.name;
+  }
+}
