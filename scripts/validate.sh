@@ -4,6 +4,7 @@
 #
 #   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order (default: all four)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
+#   FIG8_CORRECTIONS="smoothing full" scripts/validate.sh fig8   also with the velocity corrections
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
 #
 # Resumable: a case whose summary.json says "finished" is not rerun; a case
@@ -51,11 +52,18 @@ for g in "${groups[@]}"; do
         read -r n base level <<< "$r"
         run "fig8_$n" - --set "capsule[0].viscosity_ratio=2.0" --set flow.Re=0.01 --set time.t_end=5.0 \
           --set "grid.cells=[$n,$n,$n]" --set "capsule[0].base=$base" --set "capsule[0].level=$level" --set output.every=8
+        for v in ${FIG8_CORRECTIONS:-}; do  # e.g. FIG8_CORRECTIONS="smoothing full" (docs/validation.md §2)
+          run "fig8_${v}_$n" - --set "capsule[0].viscosity_ratio=2.0" --set flow.Re=0.01 --set time.t_end=5.0 \
+            --set "grid.cells=[$n,$n,$n]" --set "capsule[0].base=$base" --set "capsule[0].level=$level" --set output.every=8 \
+            --set "ib.velocity_correction=\"$v\""
+        done
       done ;;
     ib_order)  # issue #20: the order of the steady D in h, per velocity correction, 32^3 - 96^3 / 5120
       for v in none smoothing full; do
         for G in 0.0125 0.025 0.05 0.1; do
-          for n in 32 48 64 96; do
+          sizes="32 48 64 96"
+          [[ "$G" == "0.025" ]] && sizes+=" 128"  # one G to 128^3: the order from the three finest
+          for n in $sizes; do
             run "ib_${v}_G${G}_$n" examples/single_sphere.toml --set "capsule[0].G=$G" --set time.t_end=6 \
               --set "grid.cells=[$n,$n,$n]" --set "ib.velocity_correction=\"$v\"" --set output.every=16
           done

@@ -125,3 +125,49 @@ TEST(Operators, SharpenSubtractsBetaTimesTheUndividedSecondDifferences) {
   sharpen(g, shear, -0.5 * g.ly, 0.5 * g.ly, beta, out);
   for (std::size_t c = 0; c < shear.x.size(); ++c) EXPECT_NEAR(out.x[c], shear.x[c], 1e-14);
 }
+
+// sharpen() against a plain reference on random fields over an anisotropic grid, every level and
+// component included (the ghost 2 u_wall - u at the walls for u and w, w's walls at rest; v's wall
+// levels copied). Catches an axis dropped from one component only, another component's wall values,
+// and a wrong level next to a wall.
+TEST(Operators, SharpenMatchesAReferenceOnEveryLevelAndComponent) {
+  const Grid g(6, 7, 5, 1.5, 2.1, 1.0);  // hx = 0.25, hy = 0.3, hz = 0.2
+  const double beta = 0.4, ub = -0.7, ut = 1.3;
+  StaggeredVector u(g), out(g);
+  unsigned state = 12345;
+  auto random = [&state] {
+    state = state * 1103515245u + 12345u;
+    return static_cast<double>((state >> 8) & 0xffff) / 65536.0 - 0.5;
+  };
+  for (auto* a : {&u.x, &u.y, &u.z})
+    for (double& v : *a) v = random();
+  for (int i = 0; i < g.nx; ++i)
+    for (int k = 0; k < g.nz; ++k) u.y[g.index(0, i, k)] = u.y[g.index(g.ny, i, k)] = 0.0;  // v = 0 at the walls
+  sharpen(g, u, ub, ut, beta, out);
+  // f at (j, i, k) with periodic x, z and, beyond the levels, the ghost of the wall value `wb`/`wt`.
+  auto at = [&](const RealArray& f, int levels, double wb, double wt, int j, int i, int k) {
+    i = (i + g.nx) % g.nx;
+    k = (k + g.nz) % g.nz;
+    if (j < 0) return 2 * wb - f[g.index(0, i, k)];
+    if (j >= levels) return 2 * wt - f[g.index(levels - 1, i, k)];
+    return f[g.index(j, i, k)];
+  };
+  auto reference = [&](const RealArray& f, int levels, double wb, double wt, int j, int i, int k) {
+    const double c = f[g.index(j, i, k)];
+    const double second = (at(f, levels, wb, wt, j, i + 1, k) - 2 * c + at(f, levels, wb, wt, j, i - 1, k)) +
+                          (at(f, levels, wb, wt, j + 1, i, k) - 2 * c + at(f, levels, wb, wt, j - 1, i, k)) +
+                          (at(f, levels, wb, wt, j, i, k + 1) - 2 * c + at(f, levels, wb, wt, j, i, k - 1));
+    return c - beta * second;
+  };
+  for (int i = 0; i < g.nx; ++i)
+    for (int k = 0; k < g.nz; ++k) {
+      for (int j = 0; j < g.ny; ++j) {
+        EXPECT_NEAR(out.x[g.index(j, i, k)], reference(u.x, g.ny, ub, ut, j, i, k), 1e-14) << "u " << j;
+        EXPECT_NEAR(out.z[g.index(j, i, k)], reference(u.z, g.ny, 0.0, 0.0, j, i, k), 1e-14) << "w " << j;
+      }
+      for (int j = 1; j < g.ny; ++j)  // interior y-faces: the wall levels are the neighbours' own values
+        EXPECT_NEAR(out.y[g.index(j, i, k)], reference(u.y, g.ny + 1, 0.0, 0.0, j, i, k), 1e-14) << "v " << j;
+      EXPECT_EQ(out.y[g.index(0, i, k)], 0.0);
+      EXPECT_EQ(out.y[g.index(g.ny, i, k)], 0.0);
+    }
+}

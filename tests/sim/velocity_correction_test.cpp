@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -90,6 +92,102 @@ struct Sheet {
 
 }  // namespace
 
+// M / 2C of a sheet with unit normal n, averaged over grid shifts: M = E|n.(x - X) - s'| and
+// C = E[Phi_n(n.(x - X))], x a grid node weighted by the kernel at the marker X, s' the normal offset
+// of a node weighted by the spread sheet (the density Phi_n of n.xi, xi with phi per axis).
+double kink_ratio(ib::Kernel k, const Vec3& n) {
+  const double ds = 0.01, span = 6.0;
+  const int m = static_cast<int>(2 * span / ds) + 1;
+  std::vector<double> density(m, 0.0), next(m);
+  bool first = true;
+  for (double c : {n.x, n.y, n.z}) {  // the density of the sum of c * xi_axis, one axis at a time
+    std::vector<double> axis(m);
+    for (int q = 0; q < m; ++q) axis[q] = ib::kernel_value(k, (-span + q * ds) / c) / c;
+    if (first) {
+      density = axis;
+      first = false;
+      continue;
+    }
+    for (int q = 0; q < m; ++q) {
+      double sum = 0;
+      for (int r = std::max(0, q - m / 2); r < std::min(m, q + m / 2 + 1); ++r) sum += density[r] * axis[q - r + m / 2];
+      next[q] = sum * ds;
+    }
+    density.swap(next);
+  }
+  auto phi_n = [&](double s) {
+    const double q = (s + span) / ds;
+    const int q0 = static_cast<int>(std::floor(q));
+    if (q0 < 0 || q0 + 1 >= m) return 0.0;
+    return density[q0] + (q - q0) * (density[q0 + 1] - density[q0]);
+  };
+  const int shifts = 4;
+  double M = 0, C = 0;
+  for (int a = 0; a < shifts; ++a)
+    for (int b = 0; b < shifts; ++b)
+      for (int c = 0; c < shifts; ++c) {
+        const Vec3 r{(a + 0.31) / shifts, (b + 0.57) / shifts, (c + 0.13) / shifts};
+        for (int i = -2; i <= 3; ++i)
+          for (int j = -2; j <= 3; ++j)
+            for (int l = -2; l <= 3; ++l) {
+              const double w = ib::kernel_value(k, i - r.x) * ib::kernel_value(k, j - r.y) * ib::kernel_value(k, l - r.z);
+              if (w == 0) continue;
+              const double s = n.x * (i - r.x) + n.y * (j - r.y) + n.z * (l - r.z);
+              double mean_distance = 0;
+              for (int q = 0; q < m; ++q) mean_distance += density[q] * std::abs(s - (-span + q * ds)) * ds;
+              M += w * mean_distance;
+              C += w * phi_n(s);
+            }
+      }
+  return M / (2 * C);
+}
+
+TEST(VelocityCorrection, KinkCoefficientsAreTheKernelsDirectionAverage) {
+  // Eight oblique directions (the table averages random ones; a grid-aligned sheet is 6-13 % below).
+  const std::vector<Vec3> directions{{1, 1, 1}, {1, 2, 3}, {3, 1, 2}, {2, 3, 1}, {1, 1, 3}, {3, 3, 1}, {1, 3, 2}, {2, 2, 1}};
+  for (const auto& spec : ib::kernel_table) {
+    double mean = 0;
+    for (const Vec3& d : directions) mean += kink_ratio(spec.kernel, normalized(d)) / static_cast<double>(directions.size());
+    EXPECT_NEAR(mean - spec.second_moment, spec.kink_coefficient, 0.015 * (spec.kink_coefficient + spec.second_moment))
+        << spec.name;
+  }
+}
+
+TEST(VelocityCorrection, TheKinkTermIsTangentialScalesWithTheNormalSpacingAndTheViscosity) {
+  // One marker, normal along (0, 0.6, 0.8) on an anisotropic grid: h_n^2 = 0.36 hy^2 + 0.64 hz^2.
+  const Vec3 n{0.0, 0.6, 0.8}, g{2.0, 1.0, -0.5};
+  const std::array<double, 3> h{0.3, 0.2, 0.1};
+  std::vector<Vec3> U{{0.1, 0.2, 0.3}};
+  ib::add_kink_term(0.5, h, ib::kink_viscosity(3.0), std::vector<Vec3>{n}, std::vector<Vec3>{g}, U);
+  const double hn2 = 0.36 * 0.04 + 0.64 * 0.01, mu_bar = 2.0;
+  const Vec3 gt = g - dot(g, n) * n;
+  const Vec3 expected = Vec3{0.1, 0.2, 0.3} + (0.5 * hn2 / mu_bar) * gt;
+  EXPECT_NEAR(U[0].x, expected.x, 1e-15);
+  EXPECT_NEAR(U[0].y, expected.y, 1e-15);
+  EXPECT_NEAR(U[0].z, expected.z, 1e-15);
+  EXPECT_NEAR(dot(U[0] - Vec3{0.1, 0.2, 0.3}, n), 0.0, 1e-15);  // nothing along the normal
+  EXPECT_DOUBLE_EQ(ib::kink_viscosity(1.0), 1.0);
+}
+
+TEST(VelocityCorrection, TheTangentialForceDensityOfANormalForceIsZero) {
+  // Each marker's force is projected before the spread: a sheet pushed along its normal gives g = 0
+  // exactly (spreading F and projecting only afterwards would leave C f_n / h along n).
+  const Sheet sheet(Vec3{0.3, 2.0, -0.4});
+  ib::Lattice lat[3];
+  sim::make_face_lattices(sheet.grid, lat);
+  ib::MarkerTransfer transfer({lat[0], lat[1], lat[2]}, ib::Kernel::peskin4);
+  transfer.locate({&sheet.x}, {"sheet marker"});
+  std::vector<Vec3> g(sheet.x.size());
+  sim::TangentialForceDensity density(sheet.grid);
+  density.compute(transfer, {sheet.normals}, {&sheet.F}, {&g});
+  const double C = 0.375 / sheet.grid.hy;  // J S F = C f / h for a grid-aligned sheet
+  for (const Vec3& v : g) {
+    EXPECT_NEAR(v.y, 0.0, 1e-12);
+    EXPECT_NEAR(v.x, C * 0.3, 0.02 * C * 0.3);  // the tangential part comes through
+    EXPECT_NEAR(v.z, -C * 0.4, 0.02 * C * 0.4);
+  }
+}
+
 TEST(VelocityCorrection, KernelSecondMomentsAreTheTables) {
   for (const auto& spec : ib::kernel_table) EXPECT_NEAR(mean_second_moment(spec.kernel), spec.second_moment, 5e-4) << spec.name;
 }
@@ -136,7 +234,7 @@ TEST(VelocityCorrection, TheSphereShapeModesConvergeWithTheCorrectionAndNotWitho
     EXPECT_LT(change(coarse.tangential_corrected, fine.tangential_corrected), 0.025) << spec.name;
     EXPECT_GT(change(coarse.normal, fine.normal), 0.05) << spec.name;
     EXPECT_GT(change(coarse.tangential, fine.tangential), 0.15) << spec.name;
-    // And both end near the same h -> 0 values (the plain ones still 5-10 % low at 96^3).
+    // The corrected ones lie above the plain ones (which are still 5 % and 25 % low at 96^3).
     EXPECT_GT(fine.normal_corrected, fine.normal) << spec.name;
     EXPECT_GT(fine.tangential_corrected, fine.tangential) << spec.name;
   }

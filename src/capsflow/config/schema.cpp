@@ -125,10 +125,11 @@ std::vector<SectionSpec> make_schema() {
                  "interpolation), smoothing (undo the kernel's O(h^2) smoothing of the velocity), or full (also the O(h) "
                  "kink of the velocity across the membrane). Plain, capsules deform too much: D +8 % at h = a/6.4, G = 0.025.",
                  Value{std::string("none")}, {}, {"none", "smoothing", "full"}, std::nullopt, false, "",
-                 "smoothing: U = J(u - beta sum_k delta_k^2 u); full adds gamma h^2 / mu_bar times the spread tangential force "
-                 "interpolated at each marker (beta, gamma from the kernel: 0.524, 0.557 for peskin4; mu_bar = (1 + "
-                 "viscosity_ratio) / 2). Steady D at 64^3, G = 0.025: 1.6 % (smoothing) and 0.4 % (full) from its h -> 0 "
-                 "value, against 8 % with none. full makes stiff membranes stiffer in time: a Skalak cell with "
+                 "smoothing: U = J(u - beta sum_k delta_k^2 u); full adds gamma h_n^2 / mu_bar P_t J S (P_t F), the markers' "
+                 "tangential forces spread, interpolated back and projected on the tangent plane (beta, gamma from the "
+                 "kernel: 0.524, 0.557 for peskin4; h_n the spacing along the normal; mu_bar = (1 + viscosity_ratio) / 2). "
+                 "Steady D at 64^3, G = 0.0125-0.1: within 1.8 % (smoothing) and 0.5 % (full) of its h -> 0 value, against "
+                 "up to 8.8 % with none (docs/validation.md 1a). full makes stiff membranes stiffer in time: a Skalak cell with "
                  "area_dilation = 10 at h = a/3 needed a quarter of the usual time step (the sub-step retries find it). "
                  "ib/velocity_correction.hpp, docs/coupling.md."}}});
 

@@ -1,4 +1,6 @@
 #include "capsflow/fluid/operators.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 namespace capsflow::fluid {

@@ -39,7 +39,7 @@ struct KernelSpec {
   double half_width;      // support half-width in grid spacings: phi(r) = 0 for |r| >= half_width
   std::string_view description;
   // The velocity correction's two constants (ib/velocity_correction.hpp), properties of phi alone,
-  // which tests/ib/velocity_correction_test.cpp recomputes from it:
+  // which tests/sim/velocity_correction_test.cpp recomputes from it:
   double second_moment;     // beta = sum_j (j - r)^2 phi(j - r), averaged over the shift r
   // gamma = M / 2C - beta, averaged over sheet directions and shifts: M / 2C varies by +-2 % over
   // oblique directions and is 6 % (peskin4) / 13 % (peskin3) smaller for a grid-aligned sheet.

@@ -25,8 +25,7 @@
 // second what the kink needs beyond that: a spread sheet interpolates to J S F = C f / h (C the
 // kernel's overlap with the sheet, 3/8 across a grid plane for peskin4), so gamma = M / 2C − beta.
 // Reading f from the grid filters it as the fluid sees it: modes finer than the kernel reach
-// neither. beta and gamma belong to the kernel (ib/kernels.hpp); μ̄ = (μ_o + μ_i)/2, exact for a
-// flat sheet between two walls and an approximation for viscosity ratios ≠ 1.
+// neither. beta and gamma belong to the kernel (ib/kernels.hpp); μ̄ = (μ_o + μ_i)/2 (kink_viscosity).
 //
 // Measured (bench/ib_mobility, unit sphere, 20480 elements, 10a box): the mobilities of the
 // normal and tangential l = 2 force modes are within 0.6 % of their h → 0 values at 64³ and 1e−3
@@ -37,6 +36,12 @@
 #include "capsflow/core/vec3.hpp"
 
 namespace capsflow::ib {
+
+// μ̄ of (V1) [mu] for a capsule of viscosity ratio λ: (1 + λ)/2. The kink is [∂u_t/∂n] = −f_t/μ̄
+// exactly for a flat sheet midway between two walls (the slopes on the two sides are equal and
+// opposite there); off the mid-plane, and for curved membranes, the split of f_t between the two
+// fluids depends on the flow, so for λ ≠ 1 this is an approximation (exact for λ = 1).
+inline double kink_viscosity(double viscosity_ratio) { return 0.5 * (1.0 + viscosity_ratio); }
 
 // The second term of (V1) for the markers of one capsule: `normals` unit outward normals,
 // `force_density` g_I [mu shear rate / a], `velocity` corrected in place [shear rate a];

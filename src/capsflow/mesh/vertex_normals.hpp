@@ -3,7 +3,7 @@
 // (B − A) × (C − A) of the faces around each vertex, normalised. Outward for the mesh convention
 // of counter-clockwise faces (mesh/tri_mesh.hpp). Used where a direction at a control point is
 // wanted to first order, such as the tangential projection of the jump correction
-// (ib/jump_correction.hpp); the limit surface's normals are not needed there.
+// (ib/velocity_correction.hpp); the limit surface's normals are not needed there.
 #include <span>
 #include <vector>
 

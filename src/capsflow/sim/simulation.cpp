@@ -288,7 +288,7 @@ void Simulation::add_kink_terms() {
   const std::array<double, 3> spacing{grid_.hx, grid_.hy, grid_.hz};
   for_each_capsule(static_cast<int>(capsules_.size()), [&](int c) {
     Capsule& cap = capsules_[c];
-    ib::add_kink_term(gamma, spacing, 0.5 * (1.0 + cap.viscosity_ratio), marker_normals_[c], marker_force_density_[c],
+    ib::add_kink_term(gamma, spacing, ib::kink_viscosity(cap.viscosity_ratio), marker_normals_[c], marker_force_density_[c],
                       cap.U);
   });
 }
