@@ -98,9 +98,16 @@ bool case_is_finished(const fs::path& run_dir, const std::string& fingerprint) {
     const auto j = io::read_json_file(file);
     const auto* status = j.find("status");
     const auto* fp = j.find("config_fingerprint");
-    return status && status->as_string() == "finished" && fp && fp->as_string() == fingerprint;
+    if (!status || status->as_string() != "finished" || !fp) return false;
+    if (fp->as_string() == fingerprint) return true;
+    const fs::path config = run_dir / "config.toml";
+    if (!fs::exists(config)) return false;
+    const auto resolved = config::load_file(config);
+    return resolved.fingerprint_of_given() == fp->as_string() && resolved.fingerprint() == fingerprint;
   } catch (const IoError&) {
     return false;  // unreadable: run it again
+  } catch (const ConfigError&) {
+    return false;  // a config.toml this capsflow cannot read: run it again
   }
 }
 

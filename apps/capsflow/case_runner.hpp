@@ -43,7 +43,10 @@ struct RunnerOptions {
 struct CampaignCommon;
 RunnerOptions campaign_runner_options(const CampaignCommon& common);
 
-// Whether run_dir/summary.json says finished with this fingerprint.
+// Whether run_dir/summary.json says finished with this fingerprint; or finished by an earlier
+// capsflow that did not know some keys yet, when run_dir/config.toml (which lists every key that
+// capsflow knew, and has the summary's fingerprint over them) gives this fingerprint with the new
+// keys at their defaults. So adding a key does not make every finished case of a campaign run again.
 bool case_is_finished(const std::filesystem::path& run_dir, const std::string& fingerprint);
 
 // The fingerprint of base + overrides as `capsflow run` will compute it;

@@ -12,6 +12,8 @@
 #include <numbers>
 
 #include "bifurcate.hpp"
+#include "case_runner.hpp"
+#include "capsflow/config/loader.hpp"
 #include "capsflow/core/error.hpp"
 #include "motion_summary.hpp"
 #include "sweep.hpp"
@@ -189,4 +191,42 @@ TEST(CampaignExamples, AreValid) {
     ++checked;
   }
   if (checked == 0) GTEST_SKIP() << "the examples' base configurations are not in this tree yet";
+}
+
+// A case finished by a capsflow that did not know a key yet (its config.toml lists every key it
+// knew, its summary the fingerprint over them) is still finished now, with the new key at its
+// default; a case whose values differ is not. Catches a campaign that runs every finished case
+// again after an upgrade adds a key, and a check that accepts a run of another configuration.
+TEST(CaseIsFinished, AcrossAnAddedKeyButNotAcrossAnotherValue) {
+  const fs::path dir = fs::temp_directory_path() / ("capsflow_case_finished_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path base = CAPSFLOW_SOURCE_DIR "/examples/single_sphere.toml";
+  const std::vector<std::string> overrides{"time.t_end=1.0"};
+  const std::string wanted = case_fingerprint(base, overrides);
+  // The run as an older capsflow wrote it: every key but ib.velocity_correction.
+  std::string toml = capsflow::config::load_file(base, overrides).to_toml();
+  const std::size_t at = toml.find("velocity_correction = ");
+  ASSERT_NE(at, std::string::npos);
+  toml.erase(at, toml.find('\n', at) - at + 1);
+  auto write_run = [&](const std::string& text) {
+    std::ofstream(dir / "config.toml") << text;
+    const std::string old_fp = capsflow::config::load_file(dir / "config.toml").fingerprint_of_given();
+    std::ofstream(dir / "summary.json") << "{\"status\": \"finished\", \"config_fingerprint\": \"" << old_fp << "\"}\n";
+    return old_fp;
+  };
+  EXPECT_NE(write_run(toml), wanted);  // the stored fingerprint is the old one
+  EXPECT_TRUE(case_is_finished(dir, wanted));
+  // The same older run with another G is not this case.
+  std::string other = toml;
+  const std::size_t g = other.find("\nG = ");
+  ASSERT_NE(g, std::string::npos);
+  other.replace(g, other.find('\n', g + 1) - g, "\nG = 0.2");
+  write_run(other);
+  EXPECT_FALSE(case_is_finished(dir, wanted));
+  // A summary whose fingerprint is not its config.toml's (edited by hand) is not trusted.
+  std::ofstream(dir / "config.toml") << toml;
+  std::ofstream(dir / "summary.json") << "{\"status\": \"finished\", \"config_fingerprint\": \"0123456789abcdef\"}\n";
+  EXPECT_FALSE(case_is_finished(dir, wanted));
+  fs::remove_all(dir);
 }

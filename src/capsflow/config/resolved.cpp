@@ -102,6 +102,8 @@ std::string without_t_end(std::string text) {
 
 std::string ResolvedConfig::continuation_fingerprint() const { return fnv1a_hex(without_t_end(canonical())); }
 
+std::string ResolvedConfig::fingerprint_of_given() const { return fnv1a_hex(canonical(true)); }
+
 std::string ResolvedConfig::continuation_fingerprint_of_given() const {
   return fnv1a_hex(without_t_end(canonical(true)));
 }

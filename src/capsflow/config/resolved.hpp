@@ -47,6 +47,9 @@ struct ResolvedConfig {
   // lists every key its capsflow knew) the fingerprint that capsflow computed, so that a run
   // started before keys were added resumes with them at their defaults (defaulted_keys()).
   std::string continuation_fingerprint_of_given() const;
+  // fingerprint() over the values the configuration gives (time.t_end included): for a finished
+  // run directory's config.toml, the fingerprint its capsflow wrote into summary.json.
+  std::string fingerprint_of_given() const;
   // "section.key" of the values filled in from the schema's defaults, in schema order.
   std::vector<std::string> defaulted_keys() const;
 
