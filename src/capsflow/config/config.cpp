@@ -282,6 +282,7 @@ const char* to_string(BendingForceChoice v) { return enum_name(v, bending_force_
 const char* to_string(LengthScale v) { return enum_name(v, length_scale_names); }
 const char* to_string(ReferenceShape v) { return enum_name(v, reference_shape_names); }
 const char* to_string(BendingReference v) { return enum_name(v, bending_reference_names); }
+const char* to_string(VelocityCorrectionChoice v) { return enum_name(v, velocity_correction_names); }
 
 std::map<std::string, std::vector<std::string>> enum_choices() {
   return {{"capsule.shape", enum_names(shape_names)},

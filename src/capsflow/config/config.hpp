@@ -274,6 +274,7 @@ const char* to_string(BendingForceChoice);
 const char* to_string(LengthScale);
 const char* to_string(ReferenceShape);
 const char* to_string(BendingReference);
+const char* to_string(VelocityCorrectionChoice);
 
 // "section.key" -> the spellings of the enum it maps to.
 std::map<std::string, std::vector<std::string>> enum_choices();

@@ -47,6 +47,15 @@ void RunLoop::describe(const sim::Simulation& s) {
                          "layer ({} sweeps; 0: off)",
                          cfg_.correction.volume ? "restored every step" : "off", s.separation().min_gap(),
                          s.separation().wall_gap(), cfg_.correction.sweeps));
+  const auto& kernel = ib::kernel_spec(cfg_.ib.kernel);
+  const auto vc = cfg_.ib.velocity_correction;
+  log_.write(fmt::format(
+      "immersed boundary: {} kernel; velocity correction {} (ib.velocity_correction{})", kernel.name,
+      config::to_string(vc),
+      vc == config::VelocityCorrectionChoice::none
+          ? ": the paper's plain interpolation, D about +8 % at h = a/6.4 and small G (docs/validation.md 1a)"
+          : fmt::format(": beta {}{}", kernel.second_moment,
+                        cfg_.ib.adds_kink() ? fmt::format(", gamma {}", kernel.kink_coefficient) : std::string())));
   if (cfg_.flow.Re > 0)
     log_.write(fmt::format("Navier-Stokes viscous terms: {} (solver.viscous_scheme; dt / (Re h^2) = {:.3g})",
                            s.implicitness() == 1.0 ? "backward Euler" : "Crank-Nicolson", s.dt() / (cfg_.flow.Re * e.dx * e.dx)));
