@@ -38,7 +38,7 @@ capsflow_test(test_tri_mesh LABEL unit SOURCES mesh/tri_mesh_test.cpp LIBS capsf
 capsflow_test(test_geodesic LABEL unit SOURCES mesh/geodesic_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_mesh_io LABEL unit SOURCES mesh/mesh_io_test.cpp LIBS capsflow_mesh)
 capsflow_test(test_shapes LABEL unit SOURCES mesh/shapes_test.cpp LIBS capsflow_mesh)
-capsflow_test(test_vertex_normals LABEL unit SOURCES mesh/vertex_normals_test.cpp LIBS capsflow_subdivision)
+capsflow_test(test_vertex_measures LABEL unit SOURCES mesh/vertex_measures_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_loop_rules LABEL unit SOURCES subdivision/loop_rules_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_box_spline LABEL unit SOURCES subdivision/box_spline_test.cpp LIBS capsflow_subdivision)
 capsflow_test(test_subdivision_matrix LABEL unit SOURCES subdivision/subdivision_matrix_test.cpp LIBS capsflow_subdivision)

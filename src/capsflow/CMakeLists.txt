@@ -12,7 +12,7 @@ add_library(capsflow_io STATIC io/json_writer.cpp io/json_reader.cpp io/csv_tabl
 target_link_libraries(capsflow_io PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt hdf5::hdf5 nlohmann_json::nlohmann_json)
 
 add_library(capsflow_mesh STATIC mesh/tri_mesh.cpp mesh/split.cpp mesh/geodesic.cpp mesh/shapes.cpp mesh/mesh_io.cpp mesh/quality.cpp
-  mesh/vertex_normals.cpp)
+  mesh/vertex_measures.cpp)
 target_link_libraries(capsflow_mesh PUBLIC capsflow_core PRIVATE capsflow_options fmt::fmt)
 
 # Random packing of capsules (the [suspension] section); below config, which
@@ -43,7 +43,7 @@ target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE caps
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/simulation_state.cpp sim/capsule_rows.cpp
   sim/contact.cpp sim/repulsion.cpp sim/volume_correction.cpp sim/separation.cpp sim/sphere_mobility.cpp
-  sim/tangential_force_density.cpp)
+  sim/marker_velocity.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)
 

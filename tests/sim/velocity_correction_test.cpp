@@ -13,13 +13,12 @@
 #include <cmath>
 #include <vector>
 
-#include "capsflow/fluid/operators.hpp"
 #include "capsflow/fluid/stokes.hpp"
 #include "capsflow/ib/kernels.hpp"
 #include "capsflow/ib/marker_transfer.hpp"
 #include "capsflow/sim/face_lattices.hpp"
 #include "capsflow/sim/sphere_mobility.hpp"
-#include "capsflow/sim/tangential_force_density.hpp"
+#include "capsflow/sim/marker_velocity.hpp"
 
 using namespace capsflow;
 
@@ -58,20 +57,16 @@ struct Sheet {
     sim::make_face_lattices(grid, lat);
     ib::MarkerTransfer transfer({lat[0], lat[1], lat[2]}, kernel);
     transfer.locate({&x}, {"sheet marker"});
-    fluid::StaggeredVector force(grid), u(grid), sharp(grid);
+    fluid::StaggeredVector force(grid), u(grid);
     fluid::RealArray p(grid.size(fluid::Location::centre));
     transfer.spread({&F}, {force.x.data(), force.y.data() + grid.plane(), force.z.data()});
     stokes.solve_perturbation(force, u, p);
-    const auto& spec = ib::kernel_spec(kernel);
-    if (correct) fluid::sharpen(grid, u, 0.0, 0.0, spec.second_moment, sharp);
-    const auto& v = correct ? sharp : u;
-    std::vector<Vec3> U(x.size()), g(x.size());
-    transfer.interpolate({v.x.data(), v.y.data() + grid.plane(), v.z.data()}, {&U});
-    if (correct) {
-      sim::TangentialForceDensity density(grid);
-      density.compute(transfer, {normals}, {&F}, {&g});
-      ib::add_kink_term(spec.kink_coefficient, {grid.hx, grid.hy, grid.hz}, 1.0, normals, g, U);
-    }
+    // The step's own path (sim/marker_velocity.hpp): full when corrected.
+    sim::MarkerVelocity velocity(grid, kernel, correct ? config::VelocityCorrectionChoice::full : config::VelocityCorrectionChoice::none);
+    const std::vector<std::vector<Vec3>> normal_sets{normals};
+    std::vector<Vec3> U(x.size());
+    velocity.spread_tangential(transfer, normal_sets, {&F});
+    velocity.interpolate(transfer, u, 0.0, 0.0, normal_sets, {1.0}, {&U});
     Vec3 mean{0, 0, 0};
     for (const Vec3& w : U) mean += w / static_cast<double>(U.size());
     return mean;
@@ -89,8 +84,6 @@ struct Sheet {
     return M;
   }
 };
-
-}  // namespace
 
 // M / 2C of a sheet with unit normal n, averaged over grid shifts: M = E|n.(x - X) - s'| and
 // C = E[Phi_n(n.(x - X))], x a grid node weighted by the kernel at the marker X, s' the normal offset
@@ -142,6 +135,8 @@ double kink_ratio(ib::Kernel k, const Vec3& n) {
   return M / (2 * C);
 }
 
+}  // namespace
+
 TEST(VelocityCorrection, KinkCoefficientsAreTheKernelsDirectionAverage) {
   // Eight oblique directions (the table averages random ones; a grid-aligned sheet is 6-13 % below).
   const std::vector<Vec3> directions{{1, 1, 1}, {1, 2, 3}, {3, 1, 2}, {2, 3, 1}, {1, 1, 3}, {3, 3, 1}, {1, 3, 2}, {2, 2, 1}};
@@ -177,9 +172,9 @@ TEST(VelocityCorrection, TheTangentialForceDensityOfANormalForceIsZero) {
   sim::make_face_lattices(sheet.grid, lat);
   ib::MarkerTransfer transfer({lat[0], lat[1], lat[2]}, ib::Kernel::peskin4);
   transfer.locate({&sheet.x}, {"sheet marker"});
-  std::vector<Vec3> g(sheet.x.size());
-  sim::TangentialForceDensity density(sheet.grid);
-  density.compute(transfer, {sheet.normals}, {&sheet.F}, {&g});
+  sim::MarkerVelocity velocity(sheet.grid, ib::Kernel::peskin4, config::VelocityCorrectionChoice::full);
+  velocity.spread_tangential(transfer, {sheet.normals}, {&sheet.F});
+  const std::vector<Vec3>& g = velocity.tangential_density()[0];
   const double C = 0.375 / sheet.grid.hy;  // J S F = C f / h for a grid-aligned sheet
   for (const Vec3& v : g) {
     EXPECT_NEAR(v.y, 0.0, 1e-12);

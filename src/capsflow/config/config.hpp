@@ -178,8 +178,6 @@ inline constexpr std::array<EnumName<VelocityCorrectionChoice>, 3> velocity_corr
 struct IbConfig {
   ib::Kernel kernel = ib::Kernel::peskin4;
   VelocityCorrectionChoice velocity_correction = VelocityCorrectionChoice::none;
-  bool sharpens_velocity() const { return velocity_correction != VelocityCorrectionChoice::none; }
-  bool adds_kink() const { return velocity_correction == VelocityCorrectionChoice::full; }
   // The kernel's half-width [grid spacings]: the wall layer no marker may enter is this times h_y.
   double half_width() const { return ib::support_half_width(kernel); }
 };

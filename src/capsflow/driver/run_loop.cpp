@@ -55,7 +55,7 @@ void RunLoop::describe(const sim::Simulation& s) {
       vc == config::VelocityCorrectionChoice::none
           ? ": the paper's plain interpolation, D about +8 % at h = a/6.4 and small G (docs/validation.md 1a)"
           : fmt::format(": beta {}{}", kernel.second_moment,
-                        cfg_.ib.adds_kink() ? fmt::format(", gamma {}", kernel.kink_coefficient) : std::string())));
+                        vc == config::VelocityCorrectionChoice::full ? fmt::format(", gamma {}", kernel.kink_coefficient) : std::string())));
   if (cfg_.flow.Re > 0)
     log_.write(fmt::format("Navier-Stokes viscous terms: {} (solver.viscous_scheme; dt / (Re h^2) = {:.3g})",
                            s.implicitness() == 1.0 ? "backward Euler" : "Crank-Nicolson", s.dt() / (cfg_.flow.Re * e.dx * e.dx)));

@@ -65,6 +65,15 @@ inline SecondDifferences centred_second_differences(const Grid& g, const RealArr
           f[g.index(j, i, up(k, g.nz))] - 2 * fc + f[g.index(j, i, dn(k, g.nz))]};
 }
 
+// The same at an interior y-face (j in 1..Ny-1) of the v-component: its neighbours in y are
+// stored, the wall levels included.
+inline SecondDifferences face_second_differences(const Grid& g, const RealArray& v, int j, int i, int k) {
+  const double fc = v[g.index(j, i, k)];
+  return {v[g.index(j, up(i, g.nx), k)] - 2 * fc + v[g.index(j, dn(i, g.nx), k)],
+          v[g.index(j + 1, i, k)] - 2 * fc + v[g.index(j - 1, i, k)],
+          v[g.index(j, i, up(k, g.nz))] - 2 * fc + v[g.index(j, i, dn(k, g.nz))]};
+}
+
 // Lap of a field on the centre levels in y (x- or z-faces) with wall values ub, ut via ghosts.
 void laplacian_centred(const Grid& g, const RealArray& f, double ub, double ut, RealArray& lap) {
   const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
@@ -105,10 +114,8 @@ void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, do
           lap.y[c] = 0.0;
           continue;
         }
-        const double f = u.y[c];
-        lap.y[c] = (u.y[g.index(j, up(i, g.nx), k)] - 2 * f + u.y[g.index(j, dn(i, g.nx), k)]) * ihx2 +
-                   (u.y[g.index(j + 1, i, k)] - 2 * f + u.y[g.index(j - 1, i, k)]) * ihy2 +
-                   (u.y[g.index(j, i, up(k, g.nz))] - 2 * f + u.y[g.index(j, i, dn(k, g.nz))]) * ihz2;
+        const SecondDifferences d = face_second_differences(g, u.y, j, i, k);
+        lap.y[c] = d.x * ihx2 + d.y * ihy2 + d.z * ihz2;
       }
 }
 
@@ -126,10 +133,8 @@ void sharpen(const Grid& g, const StaggeredVector& u, double u_wall_bottom, doub
           out.y[c] = f;
           continue;
         }
-        const double second = (u.y[g.index(j, up(i, g.nx), k)] - 2 * f + u.y[g.index(j, dn(i, g.nx), k)]) +
-                              (u.y[g.index(j + 1, i, k)] - 2 * f + u.y[g.index(j - 1, i, k)]) +
-                              (u.y[g.index(j, i, up(k, g.nz))] - 2 * f + u.y[g.index(j, i, dn(k, g.nz))]);
-        out.y[c] = f - beta * second;
+        const SecondDifferences d = face_second_differences(g, u.y, j, i, k);
+        out.y[c] = f - beta * (d.x + d.y + d.z);
       }
 }
 

@@ -19,8 +19,9 @@
 //
 // The correction, with no fitted constant:
 //     U_I = J(u − beta sum_k δ_k² u)(X_I) + gamma (h_n² / μ̄) (g_I − (g_I·n_I) n_I)         (V1)
-// δ_k² the undivided second difference on the grid (fluid::sharpen), g_I = (J S F)(X_I) the spread
-// force density interpolated at the marker [force per volume], n_I the outward normal, h_n² =
+// δ_k² the undivided second difference on the grid (fluid::sharpen), g_I = J S (P_t F)(X_I) the
+// markers' tangential forces spread and interpolated back at the marker [force per volume]
+// (sim/marker_velocity.hpp, which runs the whole of V1), n_I the outward normal, h_n² =
 // sum_k n_k² h_k². The first term removes error 1 and the smooth part of error 2's ∇²u, the
 // second what the kink needs beyond that: a spread sheet interpolates to J S F = C f / h (C the
 // kernel's overlap with the sheet, 3/8 across a grid plane for peskin4), so gamma = M / 2C − beta.

@@ -3,20 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "capsflow/mesh/vertex_measures.hpp"
+
 namespace capsflow::sim {
-
-namespace {
-
-// A_p: a third of the area of each control triangle at p [a^2].
-void control_point_areas(const std::vector<mesh::Face>& faces, const std::vector<Vec3>& x, std::vector<double>& area) {
-  area.assign(x.size(), 0.0);  // same size every step: no allocation after the first
-  for (const auto& f : faces) {
-    const double third = norm(cross(x[f[1]] - x[f[0]], x[f[2]] - x[f[0]])) / 6.0;
-    for (int k = 0; k < 3; ++k) area[f[k]] += third;
-  }
-}
-
-}  // namespace
 
 double repulsion_traction(double strength, double range, double d) {
   if (d >= range) return 0.0;
@@ -109,7 +98,7 @@ void Repulsion::add(std::vector<Capsule>& capsules) {
         lo_[a][d] = std::min(lo_[a][d], p[d]);
         hi_[a][d] = std::max(hi_[a][d], p[d]);
       }
-    control_point_areas(cap.mesh.faces, cap.x, area_[a]);
+    mesh::vertex_areas(cap.mesh.faces, cap.x, area_[a]);  // A_p: a third of each control triangle at p [a^2]
   }
   find_neighbours(capsules);
 #pragma omp parallel for schedule(dynamic)

@@ -10,11 +10,10 @@
 #include <variant>
 
 #include "capsflow/core/error.hpp"
-#include "capsflow/fluid/operators.hpp"
 #include "capsflow/ib/transfer.hpp"
 #include "capsflow/ib/velocity_correction.hpp"
 #include "capsflow/membrane/element_strain.hpp"
-#include "capsflow/mesh/vertex_normals.hpp"
+#include "capsflow/mesh/vertex_measures.hpp"
 #include "capsflow/sim/capsule_loop.hpp"
 #include "capsflow/sim/face_lattices.hpp"
 #include "capsflow/sim/marker_phase.hpp"
@@ -99,17 +98,11 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   force_errors_.resize(capsules_.size());
   force_sets_.resize(capsules_.size());
   velocity_sets_.resize(capsules_.size());
-  if (cfg.ib.sharpens_velocity()) sharpened_ = fluid::StaggeredVector(grid_);
-  if (cfg.ib.adds_kink()) {
-    tangential_density_.emplace(grid_);
-    marker_force_density_.resize(capsules_.size());
+  marker_velocity_.emplace(grid_, cfg.ib.kernel, cfg.ib.velocity_correction);
+  for (const auto& c : capsules_) kink_viscosity_.push_back(ib::kink_viscosity(c.viscosity_ratio));
+  if (marker_velocity_->needs_normals()) {
     marker_normals_.resize(capsules_.size());
-    force_density_sets_.resize(capsules_.size());
-    for (std::size_t c = 0; c < capsules_.size(); ++c) {
-      marker_force_density_[c].resize(capsules_[c].x.size());
-      marker_normals_[c].resize(capsules_[c].x.size());
-      force_density_sets_[c] = &marker_force_density_[c];
-    }
+    for (std::size_t c = 0; c < capsules_.size(); ++c) marker_normals_[c].resize(capsules_[c].x.size());
   }
   estimate_ = stable_time_step(cfg);
   const double dt0 = dt_override ? *dt_override : cfg.time.dt.value_or(estimate_.dt);
@@ -202,12 +195,12 @@ void Simulation::spread_forces() {
   }
   transfer_->locate(marker_sets_, marker_names_);
   transfer_->spread(force_sets_, {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()});  // y: skip the bottom wall level
-  if (!cfg_.ib.adds_kink()) return;
-  // The kink term's g_I at X^n (ib/velocity_correction.hpp, V1), with the control-mesh normals.
+  if (!marker_velocity_->needs_normals()) return;
+  // The kink term's g_I at X^n (sim/marker_velocity.hpp), with the control-mesh normals there.
   for_each_capsule(static_cast<int>(capsules_.size()), [this](int c) {
     mesh::vertex_normals(capsules_[c].mesh.faces, capsules_[c].x, marker_normals_[c]);
   });
-  tangential_density_->compute(*transfer_, marker_normals_, force_sets_, force_density_sets_);
+  marker_velocity_->spread_tangential(*transfer_, marker_normals_, force_sets_);
 }
 
 // Blow-up checks on the forces just computed at X^n, before they reach the
@@ -268,29 +261,11 @@ void Simulation::solve_fluid() {
   krylov_total_ += r.iterations;
 }
 
-// U^n at the markers X^n located by spread_forces(); with the velocity correction, (V1) of
-// ib/velocity_correction.hpp: the sharpened field interpolated, then the kink terms.
+// U^n at the markers X^n located by spread_forces(), corrected as cfg.ib.velocity_correction asks.
 void Simulation::interpolate_velocities() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) velocity_sets_[c] = &capsules_[c].U;
-  const fluid::StaggeredVector* u = &flow().u;
-  if (cfg_.ib.sharpens_velocity()) {
-    const double ly = grid_.ly;
-    fluid::sharpen(grid_, *u, base_.u_bottom(ly), base_.u_top(ly), ib::kernel_spec(cfg_.ib.kernel).second_moment,
-                   sharpened_);
-    u = &sharpened_;
-  }
-  transfer_->interpolate({u->x.data(), u->y.data() + grid_.plane(), u->z.data()}, velocity_sets_);
-  if (cfg_.ib.adds_kink()) add_kink_terms();
-}
-
-void Simulation::add_kink_terms() {
-  const double gamma = ib::kernel_spec(cfg_.ib.kernel).kink_coefficient;
-  const std::array<double, 3> spacing{grid_.hx, grid_.hy, grid_.hz};
-  for_each_capsule(static_cast<int>(capsules_.size()), [&](int c) {
-    Capsule& cap = capsules_[c];
-    ib::add_kink_term(gamma, spacing, ib::kink_viscosity(cap.viscosity_ratio), marker_normals_[c], marker_force_density_[c],
-                      cap.U);
-  });
+  marker_velocity_->interpolate(*transfer_, flow().u, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), marker_normals_,
+                                kink_viscosity_, velocity_sets_);
 }
 
 // X^{n+1} = X^n + dt (3/2 U^n - 1/2 U^{n-1}), with the check that no marker moved more than

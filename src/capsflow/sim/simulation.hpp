@@ -50,7 +50,7 @@
 #include "capsflow/sim/indicator.hpp"
 #include "capsflow/sim/repulsion.hpp"
 #include "capsflow/sim/separation.hpp"
-#include "capsflow/sim/tangential_force_density.hpp"
+#include "capsflow/sim/marker_velocity.hpp"
 #include "capsflow/sim/volume_correction.hpp"
 
 namespace capsflow::sim {
@@ -213,14 +213,11 @@ class Simulation {
   std::optional<ib::MarkerTransfer> transfer_;  // the weights of every marker at X^n, for spreading and interpolation
   std::vector<const std::vector<Vec3>*> marker_sets_, force_sets_;  // per capsule: x and F (sized once)
   std::vector<std::vector<Vec3>*> velocity_sets_;                    // per capsule: U
-  // The velocity correction (ib/velocity_correction.hpp, cfg.ib.velocity_correction): the
-  // sharpened velocity field, and per capsule the spread force density interpolated at the
-  // markers and the control-mesh normals there (all sized once).
-  fluid::StaggeredVector sharpened_;
-  std::optional<TangentialForceDensity> tangential_density_;
-  std::vector<std::vector<Vec3>> marker_force_density_, marker_normals_;
-  std::vector<std::vector<Vec3>*> force_density_sets_;
-  void add_kink_terms();
+  // U_I with the velocity correction of cfg.ib.velocity_correction (sim/marker_velocity.hpp); per
+  // capsule the control-mesh normals at the markers (full only) and the kink term's viscosity.
+  std::optional<MarkerVelocity> marker_velocity_;
+  std::vector<std::vector<Vec3>> marker_normals_;
+  std::vector<double> kink_viscosity_;
   std::vector<std::exception_ptr> force_errors_;                     // per capsule: of the last compute_forces()
   std::vector<std::string> marker_names_;   // "capsule c control point", for error messages
   std::vector<std::string> quadrature_names_;  // "capsule c quadrature point" (indicator)

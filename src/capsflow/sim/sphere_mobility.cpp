@@ -1,38 +1,19 @@
 #include "capsflow/sim/sphere_mobility.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
 
-#include "capsflow/fluid/operators.hpp"
 #include "capsflow/fluid/stokes.hpp"
 #include "capsflow/ib/marker_transfer.hpp"
-#include "capsflow/ib/velocity_correction.hpp"
 #include "capsflow/mesh/geodesic.hpp"
-#include "capsflow/mesh/vertex_normals.hpp"
+#include "capsflow/mesh/vertex_measures.hpp"
 #include "capsflow/sim/face_lattices.hpp"
-#include "capsflow/sim/tangential_force_density.hpp"
+#include "capsflow/sim/marker_velocity.hpp"
 
 namespace capsflow::sim {
-
-namespace {
-
-// A third of the faces around each vertex, scaled so that they add up to the sphere's area.
-std::vector<double> vertex_areas(const mesh::TriMesh& m) {
-  std::vector<double> A(m.vertices.size(), 0.0);
-  double total = 0;
-  const auto& x = m.vertices;
-  for (const auto& f : m.faces) {
-    const double a = 0.5 * norm(cross(x[f[1]] - x[f[0]], x[f[2]] - x[f[0]]));
-    for (int v : f) A[v] += a / 3.0;
-    total += a;
-  }
-  for (double& a : A) a *= 4.0 * std::numbers::pi / total;
-  return A;
-}
-
-}  // namespace
 
 SphereMobility sphere_mobility(int n, double box, int level, ib::Kernel kernel, int threads) {
   const fluid::Grid grid(n, n, n, box, box, box);
@@ -45,7 +26,11 @@ SphereMobility sphere_mobility(int n, double box, int level, ib::Kernel kernel, 
   for (auto& v : m.vertices) v += centre;
   std::vector<Vec3> normals;
   mesh::vertex_normals(m.faces, m.vertices, normals);
-  const std::vector<double> A = vertex_areas(m);
+  std::vector<double> A;
+  mesh::vertex_areas(m.faces, m.vertices, A);
+  double total = 0;
+  for (double a : A) total += a;
+  for (double& a : A) a *= 4.0 * std::numbers::pi / total;  // the sphere's area, not the polyhedron's
   const std::size_t N = m.vertices.size();
   std::vector<Vec3> fn(N), ft(N);
   for (std::size_t i = 0; i < N; ++i) {
@@ -56,25 +41,18 @@ SphereMobility sphere_mobility(int n, double box, int level, ib::Kernel kernel, 
     ft[i] = En - nEn * r;
   }
   transfer.locate({&m.vertices}, {"sphere marker"});
-  const auto& spec = ib::kernel_spec(kernel);
-  fluid::StaggeredVector force(grid), u(grid), sharp(grid);
-  TangentialForceDensity density(grid);
+  fluid::StaggeredVector force(grid), u(grid);
   fluid::RealArray p(grid.size(fluid::Location::centre));
+  const std::vector<std::vector<Vec3>> normal_sets{normals};
   auto respond = [&](const std::vector<Vec3>& f, config::VelocityCorrectionChoice choice) {
-    const bool correct = choice != config::VelocityCorrectionChoice::none;
-    std::vector<Vec3> F(N), U(N), g(N);
+    MarkerVelocity velocity(grid, kernel, choice);
+    std::vector<Vec3> F(N), U(N);
     for (std::size_t i = 0; i < N; ++i) F[i] = A[i] * f[i];
-    fluid::StaggeredVector zero(grid);
-    force = zero;
+    for (auto* a : {&force.x, &force.y, &force.z}) std::fill(a->begin(), a->end(), 0.0);
     transfer.spread({&F}, {force.x.data(), force.y.data() + grid.plane(), force.z.data()});
     stokes.solve_perturbation(force, u, p);
-    if (correct) fluid::sharpen(grid, u, 0.0, 0.0, spec.second_moment, sharp);
-    const auto& v = correct ? sharp : u;
-    transfer.interpolate({v.x.data(), v.y.data() + grid.plane(), v.z.data()}, {&U});
-    if (choice == config::VelocityCorrectionChoice::full) {
-      density.compute(transfer, {normals}, {&F}, {&g});
-      ib::add_kink_term(spec.kink_coefficient, {grid.hx, grid.hy, grid.hz}, 1.0, normals, g, U);
-    }
+    velocity.spread_tangential(transfer, normal_sets, {&F});
+    velocity.interpolate(transfer, u, 0.0, 0.0, normal_sets, {1.0}, {&U});
     double num = 0, den = 0;
     for (std::size_t i = 0; i < N; ++i) {
       num += A[i] * dot(U[i], f[i]);

@@ -1,4 +1,4 @@
-#include "capsflow/mesh/vertex_normals.hpp"
+#include "capsflow/mesh/vertex_measures.hpp"
 
 #include <algorithm>
 
@@ -14,6 +14,14 @@ void vertex_normals(std::span<const Face> faces, std::span<const Vec3> x, std::v
   for (Vec3& n : normals) {
     const double l = norm(n);
     if (l > 0) n = n / l;
+  }
+}
+
+void vertex_areas(std::span<const Face> faces, std::span<const Vec3> x, std::vector<double>& area) {
+  area.assign(x.size(), 0.0);
+  for (const Face& f : faces) {
+    const double third = norm(cross(x[f[1]] - x[f[0]], x[f[2]] - x[f[0]])) / 6.0;
+    for (int v : f) area[v] += third;
   }
 }
 

@@ -1,7 +1,8 @@
-// mesh::vertex_normals: unit, outward, and radial on a sphere to the mesh's resolution. Catches
-// inward normals (a reversed cross product), unnormalised ones, and a face's normal added to the
-// wrong vertices.
-#include "capsflow/mesh/vertex_normals.hpp"
+// mesh::vertex_normals: unit, outward, and radial on a sphere to the mesh's resolution;
+// mesh::vertex_areas: a third of each face, adding up to the polyhedron's area. Catches inward
+// normals (a reversed cross product), unnormalised ones, a face's normal or area given to the
+// wrong vertices, and areas that are whole or half faces.
+#include "capsflow/mesh/vertex_measures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,4 +38,17 @@ TEST(VertexNormals, OfAFlatPatchAreItsNormal) {
     EXPECT_DOUBLE_EQ(v.y, 0.0);
     EXPECT_DOUBLE_EQ(v.z, 1.0);
   }
+}
+
+TEST(VertexAreas, AreAThirdOfEachFaceAndAddUpToTheArea) {
+  // The unit square (0,0,0)-(1,1,0) in two triangles: vertices 0 and 2 touch both (1/3), 1 and 3 one (1/6).
+  const std::vector<mesh::Face> faces{{0, 1, 2}, {0, 2, 3}};
+  const std::vector<Vec3> x{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  std::vector<double> A;
+  mesh::vertex_areas(faces, x, A);
+  ASSERT_EQ(A.size(), 4u);
+  EXPECT_DOUBLE_EQ(A[0], 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(A[1], 1.0 / 6.0);
+  EXPECT_DOUBLE_EQ(A[2], 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(A[3], 1.0 / 6.0);
 }
