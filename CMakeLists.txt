@@ -21,9 +21,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-# FFTW's OpenMP build: its threads are the OpenMP pool of the rest of the step (one pool, one
-# wait policy), not a second pool of pthreads that competes with it for the cores.
-find_library(FFTW3_OMP_LIB fftw3_omp REQUIRED)
+# FFTW plans are single-threaded: the solvers share the y-levels among their own OpenMP threads
+# (src/capsflow/fluid/fft.hpp), so neither libfftw3_omp nor libfftw3_threads is linked.
 
 # Flags shared by every capsflow target (not pushed onto third-party code).
 add_library(capsflow_options INTERFACE)

@@ -6,7 +6,7 @@ target_include_directories(capsflow_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(capsflow_app
   PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_fluid capsflow_sim capsflow_driver
   PRIVATE capsflow_options CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen
-          PkgConfig::FFTW3 ${FFTW3_OMP_LIB} hdf5::hdf5 OpenMP::OpenMP_CXX)
+          PkgConfig::FFTW3 hdf5::hdf5 OpenMP::OpenMP_CXX)
 
 add_executable(capsflow main.cpp)
 target_link_libraries(capsflow PRIVATE capsflow_app capsflow_options)

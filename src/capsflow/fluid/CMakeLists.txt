@@ -4,7 +4,7 @@ add_library(capsflow_fluid STATIC
   pure_fluid.cpp centre_fields.cpp)
 target_link_libraries(capsflow_fluid
   PUBLIC capsflow_core OpenMP::OpenMP_CXX
-  PRIVATE capsflow_options fmt::fmt PkgConfig::FFTW3 ${FFTW3_OMP_LIB})
+  PRIVATE capsflow_options fmt::fmt PkgConfig::FFTW3)
 # Complex products without the C99 NaN/Inf recovery branch (our data is finite), so the per-mode
 # loops vectorise.
 target_compile_options(capsflow_fluid PRIVATE -fcx-limited-range)

@@ -1,17 +1,30 @@
 #pragma once
-// Batched 2-D real FFTs over the periodic x-z planes of a field, all y-levels in one FFTW call.
+// 2-D real FFTs over the periodic x-z planes of a field, one y-level at a time.
 //
 // Forward: real field [level][i][k] (Nx x Nz per level) -> half spectrum [level][mode], with
 // mode = ix*(Nz/2+1) + kz, unnormalised (FFTW convention, exponent -i). Inverse: half spectrum ->
 // real field, also unnormalised (a forward then inverse multiplies by Nx*Nz). The inverse destroys
 // its input (FFTW's c2r does).
 //
+// Every level is transformed by a one-level, one-thread plan (FFTW's new-array execute at the
+// level's address), not by one batched plan that FFTW threads itself. Why: a solver can then share
+// the levels among the threads of its own parallel region (forward_levels / inverse_levels) and
+// put the transforms, the per-mode solves and the transforms back into one region with two
+// barriers, instead of one region per transform; with threads that sleep while they wait (capsflow's
+// default, apps/capsflow/wait_policy.hpp) each region costs a wake-up of 30-100 us on a VM
+// (docs/performance.md). A level's arithmetic is also the same whichever thread does it, so the
+// transforms give bitwise the same result for any thread count. Looping a one-level plan is as fast
+// as the batched plan at 64 x 64 (0.57 against 0.62 ms for 64 levels, r2c, 1 thread) and gives the
+// same bits. FFTW requires the arrays of a new-array execute to have the alignment of the planning
+// arrays: levels whose offsets differ modulo 64 bytes (odd Nx Nz) get plans of their own.
+//
 // Plans are made once, here, with the planner flag chosen (measure: FFTW_MEASURE, fastest;
 // estimate: FFTW_ESTIMATE, instant and reproducible across processes). Executing a plan is
-// deterministic: same input, same plan, same thread count -> bitwise identical output. Arrays
-// passed to forward/inverse must be 64-byte aligned (RealArray, and the solvers' spectral buffers).
+// deterministic: same input, same plan -> bitwise identical output. Arrays passed here must be
+// 64-byte aligned (RealArray, and the solvers' spectral buffers).
 #include <complex>
 #include <cstddef>
+#include <vector>
 
 namespace capsflow::fluid {
 
@@ -26,17 +39,34 @@ class PlaneFft {
   PlaneFft(const PlaneFft&) = delete;
   PlaneFft& operator=(const PlaneFft&) = delete;
 
+  // All levels, shared among `threads` threads (a region of its own; one thread when called
+  // inside another parallel region).
   void forward(const double* real, Complex* spectrum) const;
   void inverse(Complex* spectrum, double* real) const;
+  // Levels [l0, l1) on the calling thread: for a caller that shares the levels out itself.
+  // `real` and `spectrum` are the whole fields (level 0 first).
+  void forward_levels(const double* real, Complex* spectrum, int l0, int l1) const;
+  void inverse_levels(Complex* spectrum, double* real, int l0, int l1) const;
 
   int levels() const { return levels_; }
   std::size_t modes_per_level() const { return static_cast<std::size_t>(nx_) * (nz_ / 2 + 1); }
+  std::size_t points_per_level() const { return static_cast<std::size_t>(nx_) * nz_; }
 
  private:
-  int nx_, nz_, levels_;
-  void* forward_plan_ = nullptr;
-  void* inverse_plan_ = nullptr;
+  int nx_, nz_, levels_, threads_;
+  std::vector<void*> forward_plans_, inverse_plans_;  // one per alignment class of the level offsets
+  std::vector<int> plan_of_level_;
 };
+
+// The share of thread t of T in n items: contiguous, sizes differing by at most one, in thread order.
+struct ItemRange {
+  int begin, end;
+};
+inline ItemRange thread_share(int n, int t, int T) {
+  const int base = n / T, extra = n % T;
+  const int begin = t * base + (t < extra ? t : extra);
+  return {begin, begin + base + (t < extra ? 1 : 0)};
+}
 
 // Complex buffer aligned for FFTW, allocated once; n complex numbers.
 class SpectralArray {

@@ -1,5 +1,7 @@
 #include "capsflow/fluid/stokes.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -193,39 +195,72 @@ void StokesSolver::solve_mean_mode() {
   for (int j = 0; j < n; ++j) fp[j * M] -= mean;
 }
 
+// One parallel region for the whole solve: each thread transforms its share of the levels, a
+// barrier (the per-mode solves need every level of a mode), the modes in blocks, the implicit
+// barrier of the loop, each thread transforms its levels back. Three synchronisations instead of
+// the eight regions of one threaded FFTW call per transform (fft.hpp says why that matters).
 void StokesSolver::solve_perturbation(const StaggeredVector& f, StaggeredVector& u, RealArray& p) {
-  fft_centre_.forward(f.x.data(), su_.data());
-  fft_yface_.forward(f.y.data(), sv_.data());
-  fft_centre_.forward(f.z.data(), sw_.data());
+  solve_in_one_region(f, u, p, nullptr);
+}
+
+// With `walls`, each thread adds the walls' part c + s y to u on its own levels at the end (what
+// solve() needs), so that no serial pass over u follows the region.
+void StokesSolver::solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls) {
   const std::size_t nblocks = (modes_ + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nblocks > 1)
-  for (std::size_t bl = 0; bl < nblocks; ++bl) solve_modes(bl * kBlock, std::min(modes_, (bl + 1) * kBlock));
-  fft_centre_.inverse(su_.data(), u.x.data());
-  fft_yface_.inverse(sv_.data(), u.y.data());
-  fft_centre_.inverse(sw_.data(), u.z.data());
-  fft_centre_.inverse(sp_.data(), p.data());
+  const int n = grid_.ny;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
+  {
+    const int t = omp_get_thread_num(), T = omp_get_num_threads();
+    const ItemRange c = thread_share(n, t, T), v = thread_share(n + 1, t, T);
+    fft_centre_.forward_levels(f.x.data(), su_.data(), c.begin, c.end);
+    fft_yface_.forward_levels(f.y.data(), sv_.data(), v.begin, v.end);
+    fft_centre_.forward_levels(f.z.data(), sw_.data(), c.begin, c.end);
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t bl = 0; bl < nblocks; ++bl) solve_modes(bl * kBlock, std::min(modes_, (bl + 1) * kBlock));
+    fft_centre_.inverse_levels(su_.data(), u.x.data(), c.begin, c.end);
+    fft_yface_.inverse_levels(sv_.data(), u.y.data(), v.begin, v.end);
+    fft_centre_.inverse_levels(sw_.data(), u.z.data(), c.begin, c.end);
+    fft_centre_.inverse_levels(sp_.data(), p.data(), c.begin, c.end);
+    if (walls != nullptr) add_walls(*walls, u, c);
+  }
+}
+
+void StokesSolver::add_walls(const BaseFlow& base, StaggeredVector& u, ItemRange levels) const {
+  const std::size_t plane = grid_.plane();
+  for (int j = levels.begin; j < levels.end; ++j) {
+    const double y = base.walls(grid_.y(Location::x_face, j));
+    double* ux = u.x.data() + grid_.index(j, 0, 0);
+    for (std::size_t q = 0; q < plane; ++q) ux[q] += y;
+  }
 }
 
 void StokesSolver::solve(const StaggeredVector& f, FlowField& out, const BaseFlow& base) {
   if (c_.alpha != 0.0) throw UnsupportedError("StokesSolver::solve with moving walls needs alpha = 0");
-  solve_perturbation(f, out.u, out.p);
-  const std::size_t plane = grid_.plane();
-  for (int j = 0; j < grid_.ny; ++j) {
-    const double y = base.walls(grid_.y(Location::x_face, j));
-    double* u = out.u.x.data() + grid_.index(j, 0, 0);
-    for (std::size_t q = 0; q < plane; ++q) u[q] += y;
-  }
+  solve_in_one_region(f, out.u, out.p, &base);
 }
 
+// The floor of solve_perturbation: its seven transforms in the same one-region arrangement, with
+// the barrier where the solve has one. The pressure spectrum is a copy of the x one (each thread
+// copies its own levels, about 3 % of the floor at 64^3): an inverse transform destroys its input,
+// and repeating it on its own leftovers would let the values grow without bound.
 void StokesSolver::transforms_only(const StaggeredVector& f, StaggeredVector& u, RealArray& p) {
-  fft_centre_.forward(f.x.data(), su_.data());
-  fft_yface_.forward(f.y.data(), sv_.data());
-  fft_centre_.forward(f.z.data(), sw_.data());
-  std::copy(su_.data(), su_.data() + su_.size(), sp_.data());
-  fft_centre_.inverse(su_.data(), u.x.data());
-  fft_yface_.inverse(sv_.data(), u.y.data());
-  fft_centre_.inverse(sw_.data(), u.z.data());
-  fft_centre_.inverse(sp_.data(), p.data());
+  const int n = grid_.ny;
+  const std::size_t M = modes_;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
+  {
+    const int t = omp_get_thread_num(), T = omp_get_num_threads();
+    const ItemRange c = thread_share(n, t, T), v = thread_share(n + 1, t, T);
+    fft_centre_.forward_levels(f.x.data(), su_.data(), c.begin, c.end);
+    fft_yface_.forward_levels(f.y.data(), sv_.data(), v.begin, v.end);
+    fft_centre_.forward_levels(f.z.data(), sw_.data(), c.begin, c.end);
+    std::copy(su_.data() + c.begin * M, su_.data() + c.end * M, sp_.data() + c.begin * M);
+#pragma omp barrier
+    fft_centre_.inverse_levels(su_.data(), u.x.data(), c.begin, c.end);
+    fft_yface_.inverse_levels(sv_.data(), u.y.data(), v.begin, v.end);
+    fft_centre_.inverse_levels(sw_.data(), u.z.data(), c.begin, c.end);
+    fft_centre_.inverse_levels(sp_.data(), p.data(), c.begin, c.end);
+  }
 }
 
 }  // namespace capsflow::fluid

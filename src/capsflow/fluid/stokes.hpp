@@ -69,6 +69,8 @@ class StokesSolver {
 
  private:
   void factorise();
+  void solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls);
+  void add_walls(const BaseFlow& base, StaggeredVector& u, ItemRange levels) const;
   void solve_modes(std::size_t m0, std::size_t m1);
   void solve_mean_mode();
 

@@ -55,17 +55,20 @@ MarkerTransfer::MarkerTransfer(const std::array<Lattice, 3>& lattices, Kernel ke
   }
 }
 
-void MarkerTransfer::locate(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names) {
+void MarkerTransfer::size_for(const std::vector<const std::vector<Vec3>*>& sets) {
   offset_.resize(sets.size() + 1);
   offset_[0] = 0;
   for (std::size_t c = 0; c < sets.size(); ++c) offset_[c + 1] = offset_[c] + sets[c]->size();
   const std::size_t n = offset_.back();
   stencils_.resize(n * 6);  // grows once to the largest marker count, then reused
   outside_.resize(n);
+}
+
+// This thread's static block of the markers of all capsules (a single capsule's markers shared
+// between the threads too); each marker's stencils depend on it alone. Returns whether one of them
+// reaches through a wall.
+bool MarkerTransfer::locate_share(const std::vector<const std::vector<Vec3>*>& sets) {
   bool any_outside = false;
-  // Over the markers of all capsules in static blocks (a single capsule's markers shared between
-  // the threads too); each marker's stencils depend on it alone.
-#pragma omp parallel reduction(|| : any_outside)
   for_markers_of_thread(offset_, [&](std::size_t c, std::size_t i, std::size_t m) {
     const Vec3& X = (*sets[c])[i];
     bool out = false;
@@ -78,9 +81,13 @@ void MarkerTransfer::locate(const std::vector<const std::vector<Vec3>*>& sets, c
     outside_[m] = out ? 1 : 0;
     any_outside = any_outside || out;
   });
-  if (!any_outside) return;
-  // The error ib::spread would give: the first capsule with such a marker, component by
-  // component, point by point.
+  return any_outside;
+}
+
+// The error ib::spread would give: the first capsule with such a marker, component by component,
+// point by point.
+void MarkerTransfer::throw_for_outside(const std::vector<const std::vector<Vec3>*>& sets,
+                                       const std::vector<std::string>& names) const {
   for (std::size_t c = 0; c < sets.size(); ++c) {
     if (std::none_of(outside_.begin() + offset_[c], outside_.begin() + offset_[c + 1], [](char o) { return o != 0; })) continue;
     const std::vector<Vec3>& x = *sets[c];
@@ -91,39 +98,74 @@ void MarkerTransfer::locate(const std::vector<const std::vector<Vec3>*>& sets, c
   }
 }
 
-void MarkerTransfer::spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields) const {
+void MarkerTransfer::locate(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names) {
+  size_for(sets);
+  bool any_outside = false;
+#pragma omp parallel reduction(|| : any_outside)
+  any_outside = locate_share(sets);
+  if (any_outside) throw_for_outside(sets, names);
+}
+
+// Each thread owns whole y-levels of each field: it sets them (when asked) and adds every marker's
+// contribution that falls on them, in (capsule, marker) order.
+void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
+                                  const std::array<double, 3>* set_to) const {
   const int ncap = static_cast<int>(forces.size());
-#pragma omp parallel
-  {
-    std::array<std::pair<int, int>, 3> own;
-    for (int d = 0; d < 3; ++d) own[d] = levels_of_thread(lattices_[d].y.n);
-    for (int d = 0; d < 3; ++d) {
-      const Lattice& L = lattices_[d];
-      const double inv_volume = 1.0 / L.cell_volume();
-      const auto [j0, j1] = own[d];
-      double* field = fields[d];
-      for (int c = 0; c < ncap; ++c) {
-        const std::vector<Vec3>& F = *forces[c];
-        for (std::size_t i = 0; i < F.size(); ++i) {
-          const std::size_t m = offset_[c] + i;
-          const Stencil1D& sy = weights(m, d, 1);
-          const Stencil1D& sx = weights(m, d, 0);
-          const Stencil1D& sz = weights(m, d, 2);
-          const double f = F[i][d] * inv_volume;
-          for (int b = 0; b < sy.count; ++b) {
-            const int j = sy.node[b];
-            if (j < j0 || j >= j1) continue;
-            for (int a = 0; a < sx.count; ++a) {
-              const int ii = sx.node[a];
-              const double fy = f * sy.w[b] * sx.w[a];
-              double* row = field + L.index(j, ii, 0);
-              for (int k = 0; k < sz.count; ++k) row[sz.node[k]] += fy * sz.w[k];
-            }
+  for (int d = 0; d < 3; ++d) {
+    const Lattice& L = lattices_[d];
+    const double inv_volume = 1.0 / L.cell_volume();
+    const auto [j0, j1] = levels_of_thread(L.y.n);
+    double* field = fields[d];
+    if (set_to != nullptr) std::fill(field + L.index(j0, 0, 0), field + L.index(j1, 0, 0), (*set_to)[d]);
+    for (int c = 0; c < ncap; ++c) {
+      const std::vector<Vec3>& F = *forces[c];
+      for (std::size_t i = 0; i < F.size(); ++i) {
+        const std::size_t m = offset_[c] + i;
+        const Stencil1D& sy = weights(m, d, 1);
+        const Stencil1D& sx = weights(m, d, 0);
+        const Stencil1D& sz = weights(m, d, 2);
+        const double f = F[i][d] * inv_volume;
+        for (int b = 0; b < sy.count; ++b) {
+          const int j = sy.node[b];
+          if (j < j0 || j >= j1) continue;
+          for (int a = 0; a < sx.count; ++a) {
+            const int ii = sx.node[a];
+            const double fy = f * sy.w[b] * sx.w[a];
+            double* row = field + L.index(j, ii, 0);
+            for (int k = 0; k < sz.count; ++k) row[sz.node[k]] += fy * sz.w[k];
           }
         }
       }
     }
   }
+}
+
+void MarkerTransfer::spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields) const {
+#pragma omp parallel
+  spread_share(forces, fields, nullptr);
+}
+
+// One region: the weights, a barrier (a level's sum needs every marker's weights), the spread. A
+// marker reaching through a wall stops the spread before it writes outside a field; the error is
+// thrown after the region (an exception may not leave it).
+void MarkerTransfer::locate_and_spread(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names,
+                                       const std::vector<const std::vector<Vec3>*>& forces,
+                                       const std::array<double*, 3>& fields, const std::array<double, 3>& set_to) {
+  size_for(sets);
+  bool any_outside = false;
+#pragma omp parallel
+  {
+    if (locate_share(sets)) {
+#pragma omp atomic write
+      any_outside = true;
+    }
+#pragma omp barrier
+    bool stop;
+#pragma omp atomic read
+    stop = any_outside;
+    if (!stop) spread_share(forces, fields, &set_to);
+  }
+  if (any_outside) throw_for_outside(sets, names);
 }
 
 void MarkerTransfer::interpolate(const std::array<const double*, 3>& fields, const std::vector<std::vector<Vec3>*>& out) const {

@@ -40,6 +40,15 @@ class MarkerTransfer {
   // fields[d] += sum_I F_I[d] D_h(x - X_I) on lattice d (F [mu shear rate a^2]; fields: force per volume).
   void spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields) const;
 
+  // locate(sets, names), then spread(forces, fields) with every level of the lattices first set to
+  // set_to[d] (fields[d] = set_to[d] + sum_I ...), in one parallel region instead of two, and
+  // without a serial pass to fill the fields before it. Levels of a field outside its lattice (the
+  // wall levels of the y-faces, when fields[1] starts at the first interior face) are not touched.
+  // The same bits as filling the fields, locate and spread.
+  void locate_and_spread(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names,
+                         const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
+                         const std::array<double, 3>& set_to);
+
   // U_I[d] = sum_grid fields[d] D_h(x - X_I) h^3, written into out[c][i].
   void interpolate(const std::array<const double*, 3>& fields, const std::vector<std::vector<Vec3>*>& out) const;
 
@@ -50,6 +59,12 @@ class MarkerTransfer {
     int count = 0;
     std::array<int, 3> of_lattice{};  // lattice d uses distinct[of_lattice[d]]
   };
+  // The pieces of the public calls; the *_share ones run on every thread of a parallel region.
+  void size_for(const std::vector<const std::vector<Vec3>*>& sets);
+  bool locate_share(const std::vector<const std::vector<Vec3>*>& sets);
+  void throw_for_outside(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names) const;
+  void spread_share(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
+                    const std::array<double, 3>* set_to) const;
   const Stencil1D& weights(std::size_t marker, int lattice, int axis) const {
     return stencils_[(marker * 3 + axis) * 2 + axes_[axis].of_lattice[lattice]];
   }

@@ -190,13 +190,13 @@ const std::vector<ContactPair>& ContactFinder::measure(const std::vector<Capsule
   samples_.resize(static_cast<std::size_t>(n));
   pairs_of_.resize(static_cast<std::size_t>(n));
   jets_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (n > 1)
   for (int c = 0; c < n; ++c) {
     auto& jets = jets_[static_cast<std::size_t>(omp_get_thread_num())];
     capsules[c].stencils->evaluate(capsules[c].x, jets);
     samples_[c].assign(*capsules[c].stencils, jets);
   }
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (n > 1)
   for (int i = 0; i < n; ++i) {
     auto& found_of_i = pairs_of_[i];
     found_of_i.clear();

@@ -88,7 +88,7 @@ void Repulsion::add(std::vector<Capsule>& capsules) {
     force_on_.resize(n);
     pushed_of_.resize(n);
   }
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (n > 1)
   for (int a = 0; a < n; ++a) {
     const Capsule& cap = capsules[a];
     if (n > 1) samples_[a].assign(*cap.stencils, cap.forces->jets());  // a lone capsule only meets the walls
@@ -101,7 +101,7 @@ void Repulsion::add(std::vector<Capsule>& capsules) {
     mesh::vertex_areas(cap.mesh.faces, cap.x, area_[a]);  // A_p: a third of each control triangle at p [a^2]
   }
   find_neighbours(capsules);
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (n > 1)
   for (int a = 0; a < n; ++a) {
     pushed_of_[a] = 0;
     force_on_[a] = push_from_capsules(capsules[a], a) + push_from_walls(capsules[a], a);

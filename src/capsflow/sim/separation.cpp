@@ -172,12 +172,12 @@ void Separation::apply(std::vector<Capsule>& capsules) {
   find_candidates(capsules);
   std::copy(near_.begin(), near_.end(), stale_.begin());
   for (int sweep = 0; sweep < sweeps_; ++sweep) {
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (n > 1)
     for (int a = 0; a < n; ++a)
       if (stale_[a]) sample(capsules[a], a);
     find_neighbours(n);
     bool any = false;
-#pragma omp parallel for schedule(dynamic) reduction(|| : any)
+#pragma omp parallel for schedule(dynamic) reduction(|| : any) if (n > 1)
     for (int a = 0; a < n; ++a) {
       moving_[a] = wanted_displacement(capsules[a], a) ? 1 : 0;
       any = any || moving_[a];
@@ -185,7 +185,7 @@ void Separation::apply(std::vector<Capsule>& capsules) {
     sweeps_done_ = sweep + 1;
     smallest_gap_ = *std::min_element(smallest_of_.begin(), smallest_of_.end());
     if (!any) break;
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (n > 1)
     for (int a = 0; a < n; ++a) {
       stale_[a] = moving_[a] && near_[a];
       moved_of_[a] = 0;
