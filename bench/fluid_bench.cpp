@@ -132,4 +132,4 @@ BENCHMARK(BM_StokesSolve)->Apply([](benchmark::internal::Benchmark* b) { grids(b
 BENCHMARK(BM_NavierStokesStep)->Apply([](benchmark::internal::Benchmark* b) { grids(b, true); })->MinTime(0.3);
 BENCHMARK(BM_VariableViscositySolve)->Apply([](benchmark::internal::Benchmark* b) { grids(b, true); })->Iterations(1);
 
-BENCHMARK_MAIN();
+

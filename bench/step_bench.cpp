@@ -106,4 +106,4 @@ BENCHMARK(BM_StepParts)->Args({64, 4, 1})->Args({64, 4, 2})->Args({128, 5, 1})->
 
 }  // namespace
 
-BENCHMARK_MAIN();
+

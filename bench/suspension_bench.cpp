@@ -54,4 +54,4 @@ BENCHMARK(BM_SuspensionRun)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+

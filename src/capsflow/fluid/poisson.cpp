@@ -6,7 +6,7 @@
 
 namespace capsflow::fluid {
 namespace {
-constexpr std::size_t kBlock = 64;  // modes per thread work item, as in stokes.cpp
+constexpr std::size_t kBlock = 256;  // modes per thread work item, as in stokes.cpp (why: there)
 }  // namespace
 
 NeumannPoisson::NeumannPoisson(const Grid& grid, int threads, Planning planning)

@@ -11,7 +11,11 @@
 namespace capsflow::fluid {
 namespace {
 
-constexpr std::size_t kBlock = 64;  // modes per thread work item (keeps a block's sweeps in L2)
+// Modes per call of solve_modes. Its passes read runs of kBlock contiguous modes on each of the
+// Ny levels (33 KB apart at 64^3); runs of 4 KB and more let the hardware prefetcher stream them:
+// the per-mode solves took 0.94 of the time of the transforms with 64 modes, 0.76 with 128 and
+// 0.70-0.73 with 256-1024 (built-in case, 1 thread, perf; 2026-12-19).
+constexpr std::size_t kBlock = 256;
 
 // Entry (c, c2) of H_c = alpha + beta k2 - beta D_yy on the centre levels 0..n-1, with the wall
 // ghost u_{-1} = -u_0 (and u_n = -u_{n-1}) that puts u = 0 on the wall faces.
@@ -55,7 +59,8 @@ StokesSolver::StokesSolver(const Grid& grid, StokesCoefficients c, int threads, 
       su_(modes_ * grid.ny),
       sv_(modes_ * (grid.ny + 1)),
       sw_(modes_ * grid.ny),
-      sp_(modes_ * grid.ny) {
+      sp_(modes_ * grid.ny),
+      mean_force_y_(static_cast<std::size_t>(grid.ny) + 1) {
   if (!(c.alpha >= 0) || !(c.beta > 0))
     throw ConfigError("Stokes solver needs alpha >= 0 and beta > 0");
   factorise();
@@ -118,7 +123,15 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
   const Complex* gz = sym_.gz.data();
   const double* k2 = sym_.k2.data();
 
-  // 1. Normalise; r = -(conj(gx) fx + conj(gz) fz) into the pressure buffer.
+  // The passes are fused level by level (two sweeps up, two down, instead of eleven passes over
+  // the block's spectra; the per-mode solves were 28 % of a one-thread step of the built-in case):
+  // each value is computed by the same operations in the same order as in separate passes.
+  // The mean mode's y-force first: pass A overwrites it.
+  if (m0 == 0)
+    for (int j = 0; j <= n; ++j) mean_force_y_[j] = fv[j * M];
+  // A. Upwards, level c: normalise; r_c = -(conj(gx) fx + conj(gz) fz) into the pressure buffer;
+  //    the v system's right-hand side on face c, k2 f_y + (r_c - r_{c-1})/hy, and its forward
+  //    elimination (row c-1 of the interior-face system).
   for (int c = 0; c < n; ++c) {
     Complex *u = fu + c * M, *w = fw + c * M, *r = fp + c * M;
 #pragma omp simd
@@ -127,23 +140,24 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
       w[q] *= s;
       r[q] = -(std::conj(gx[q]) * u[q] + std::conj(gz[q]) * w[q]);
     }
-  }
-  // The mean mode needs the y-force before step 2 overwrites it; its v is 0 (set after step 3).
-  if (m0 == 0) solve_mean_mode();
-  // 2. Right-hand side of the v system: k2 f_y + (r_j - r_{j-1})/hy on interior faces.
-  for (int j = 1; j < n; ++j) {
-    Complex* v = fv + j * M;
-    const Complex *r = fp + j * M, *rm = fp + (j - 1) * M;
+    if (c == 0) continue;
+    Complex* v = fv + c * M;
+    const Complex* rm = fp + (c - 1) * M;
 #pragma omp simd
     for (std::size_t q = m0; q < m1; ++q) v[q] = k2[q] * (s * v[q]) + (r[q] - rm[q]) * ihy;
+    if (c >= 2) a_face_.eliminate(fv + M, M, c - 1, m0, m1);
   }
   std::fill(fv + m0, fv + m1, Complex(0.0));
   std::fill(fv + n * M + m0, fv + n * M + m1, Complex(0.0));
-  // 3. v on the interior faces.
-  a_face_.solve(fv + M, M, m0, m1);
-  if (m0 == 0)
+  // B. Downwards: v on the interior faces.
+  a_face_.back_substitute(fv + M, M, m0, m1);
+  if (m0 == 0) {
     for (int j = 0; j <= n; ++j) fv[j * M] = 0.0;
-  // 4. p_c = -(r_c + (H_c q)_c)/k2, q = D v at centres, ghosts q_{-1} = -q_0, q_n = -q_{n-1}.
+    solve_mean_mode();
+  }
+  // C. Upwards, level c: p_c = -(r_c + (H_c q)_c)/k2, q = D v at centres, ghosts q_{-1} = -q_0,
+  //    q_n = -q_{n-1}; the right-hand sides f_x - gx p, f_z - gz p of H_c u = ..., H_c w = ...,
+  //    and their forward elimination.
   const std::size_t q0 = std::max<std::size_t>(m0, 1);  // the mean mode is done on its own
   const double* ik2 = inv_k2_.data();
   const double* hd = h_diag_.data();
@@ -162,19 +176,16 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
       const Complex hq = (hd[q] + wall) * qc - b * (qm + qp);
       p[q] = -(p[q] + hq) * ik2[q];
     }
-  }
-  // 5. u, w from H_c u = f_x - gx p, H_c w = f_z - gz p.
-  for (int c = 0; c < n; ++c) {
     Complex *u = fu + c * M, *w = fw + c * M;
-    const Complex* p = fp + c * M;
 #pragma omp simd
     for (std::size_t q = m0; q < m1; ++q) {
       u[q] -= gx[q] * p[q];
       w[q] -= gz[q] * p[q];
     }
+    if (c >= 1) h_centre_.eliminate(fu, fw, M, c, m0, m1);
   }
-  h_centre_.solve(fu, M, m0, m1);
-  h_centre_.solve(fw, M, m0, m1);
+  // D. Downwards: u and w.
+  h_centre_.back_substitute(fu, fw, M, m0, m1);
 }
 
 void StokesSolver::solve_mean_mode() {
@@ -183,12 +194,12 @@ void StokesSolver::solve_mean_mode() {
   const int n = grid_.ny;
   const std::size_t M = modes_;
   const double s = 1.0 / (static_cast<double>(grid_.nx) * grid_.nz);
-  const Complex* fv = sv_.data();
+  const Complex* fv = mean_force_y_.data();  // saved by solve_modes before it is overwritten
   Complex* fp = sp_.data();
   fp[0] = 0.0;
   Complex sum = 0.0;
   for (int j = 1; j < n; ++j) {
-    fp[j * M] = fp[(j - 1) * M] + grid_.hy * s * fv[j * M];
+    fp[j * M] = fp[(j - 1) * M] + grid_.hy * s * fv[j];
     sum += fp[j * M];
   }
   const Complex mean = sum / static_cast<double>(n);
@@ -196,8 +207,8 @@ void StokesSolver::solve_mean_mode() {
 }
 
 // One parallel region for the whole solve: each thread transforms its share of the levels, a
-// barrier (the per-mode solves need every level of a mode), the modes in blocks, the implicit
-// barrier of the loop, each thread transforms its levels back. Three synchronisations instead of
+// barrier (the per-mode solves need every level of a mode), each thread its share of the modes, a
+// barrier, each thread transforms its levels back. Three synchronisations instead of
 // the eight regions of one threaded FFTW call per transform (fft.hpp says why that matters).
 void StokesSolver::solve_perturbation(const StaggeredVector& f, StaggeredVector& u, RealArray& p) {
   solve_in_one_region(f, u, p, nullptr);
@@ -206,24 +217,38 @@ void StokesSolver::solve_perturbation(const StaggeredVector& f, StaggeredVector&
 // With `walls`, each thread adds the walls' part c + s y to u on its own levels at the end (what
 // solve() needs), so that no serial pass over u follows the region.
 void StokesSolver::solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls) {
-  const std::size_t nblocks = (modes_ + kBlock - 1) / kBlock;
-  const int n = grid_.ny;
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
-    const int t = omp_get_thread_num(), T = omp_get_num_threads();
-    const ItemRange c = thread_share(n, t, T), v = thread_share(n + 1, t, T);
-    fft_centre_.forward_levels(f.x.data(), su_.data(), c.begin, c.end);
-    fft_yface_.forward_levels(f.y.data(), sv_.data(), v.begin, v.end);
-    fft_centre_.forward_levels(f.z.data(), sw_.data(), c.begin, c.end);
+    const LevelShare share = levels_of_thread();
+    forward_share(f, share);
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t bl = 0; bl < nblocks; ++bl) solve_modes(bl * kBlock, std::min(modes_, (bl + 1) * kBlock));
-    fft_centre_.inverse_levels(su_.data(), u.x.data(), c.begin, c.end);
-    fft_yface_.inverse_levels(sv_.data(), u.y.data(), v.begin, v.end);
-    fft_centre_.inverse_levels(sw_.data(), u.z.data(), c.begin, c.end);
-    fft_centre_.inverse_levels(sp_.data(), p.data(), c.begin, c.end);
-    if (walls != nullptr) add_walls(*walls, u, c);
+    // Every thread the same number of modes (within one), in blocks of at most kBlock.
+    const ItemRange modes = thread_share(static_cast<int>(modes_), omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t m = modes.begin; m < static_cast<std::size_t>(modes.end); m += kBlock)
+      solve_modes(m, std::min<std::size_t>(modes.end, m + kBlock));
+#pragma omp barrier
+    inverse_share(u, p, share);
+    if (walls != nullptr) add_walls(*walls, u, share.centres);
   }
+}
+
+// This thread's share of the centre levels and of the y-face levels (call inside the region).
+StokesSolver::LevelShare StokesSolver::levels_of_thread() const {
+  const int t = omp_get_thread_num(), T = omp_get_num_threads();
+  return {thread_share(grid_.ny, t, T), thread_share(grid_.ny + 1, t, T)};
+}
+
+void StokesSolver::forward_share(const StaggeredVector& f, const LevelShare& share) {
+  fft_centre_.forward_levels(f.x.data(), su_.data(), share.centres.begin, share.centres.end);
+  fft_yface_.forward_levels(f.y.data(), sv_.data(), share.faces.begin, share.faces.end);
+  fft_centre_.forward_levels(f.z.data(), sw_.data(), share.centres.begin, share.centres.end);
+}
+
+void StokesSolver::inverse_share(StaggeredVector& u, RealArray& p, const LevelShare& share) {
+  fft_centre_.inverse_levels(su_.data(), u.x.data(), share.centres.begin, share.centres.end);
+  fft_yface_.inverse_levels(sv_.data(), u.y.data(), share.faces.begin, share.faces.end);
+  fft_centre_.inverse_levels(sw_.data(), u.z.data(), share.centres.begin, share.centres.end);
+  fft_centre_.inverse_levels(sp_.data(), p.data(), share.centres.begin, share.centres.end);
 }
 
 void StokesSolver::add_walls(const BaseFlow& base, StaggeredVector& u, ItemRange levels) const {
@@ -245,21 +270,14 @@ void StokesSolver::solve(const StaggeredVector& f, FlowField& out, const BaseFlo
 // copies its own levels, about 3 % of the floor at 64^3): an inverse transform destroys its input,
 // and repeating it on its own leftovers would let the values grow without bound.
 void StokesSolver::transforms_only(const StaggeredVector& f, StaggeredVector& u, RealArray& p) {
-  const int n = grid_.ny;
   const std::size_t M = modes_;
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
-    const int t = omp_get_thread_num(), T = omp_get_num_threads();
-    const ItemRange c = thread_share(n, t, T), v = thread_share(n + 1, t, T);
-    fft_centre_.forward_levels(f.x.data(), su_.data(), c.begin, c.end);
-    fft_yface_.forward_levels(f.y.data(), sv_.data(), v.begin, v.end);
-    fft_centre_.forward_levels(f.z.data(), sw_.data(), c.begin, c.end);
-    std::copy(su_.data() + c.begin * M, su_.data() + c.end * M, sp_.data() + c.begin * M);
+    const LevelShare share = levels_of_thread();
+    forward_share(f, share);
+    std::copy(su_.data() + share.centres.begin * M, su_.data() + share.centres.end * M, sp_.data() + share.centres.begin * M);
 #pragma omp barrier
-    fft_centre_.inverse_levels(su_.data(), u.x.data(), c.begin, c.end);
-    fft_yface_.inverse_levels(sv_.data(), u.y.data(), v.begin, v.end);
-    fft_centre_.inverse_levels(sw_.data(), u.z.data(), c.begin, c.end);
-    fft_centre_.inverse_levels(sp_.data(), p.data(), c.begin, c.end);
+    inverse_share(u, p, share);
   }
 }
 

@@ -70,6 +70,12 @@ class StokesSolver {
  private:
   void factorise();
   void solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls);
+  struct LevelShare {
+    ItemRange centres, faces;
+  };
+  LevelShare levels_of_thread() const;
+  void forward_share(const StaggeredVector& f, const LevelShare& share);
+  void inverse_share(StaggeredVector& u, RealArray& p, const LevelShare& share);
   void add_walls(const BaseFlow& base, StaggeredVector& u, ItemRange levels) const;
   void solve_modes(std::size_t m0, std::size_t m1);
   void solve_mean_mode();
@@ -81,6 +87,7 @@ class StokesSolver {
   ModeSymbols sym_;
   PlaneFft fft_centre_, fft_yface_;
   SpectralArray su_, sv_, sw_, sp_;  // spectra [level][mode]
+  std::vector<Complex> mean_force_y_;  // the mean mode's f_y on the y-faces, kept for solve_mean_mode
   BatchedTridiagonal h_centre_;      // H_c for all modes, Ny rows
   BatchedPentadiagonal a_face_;      // k2 H_f + D^T H_c D, Ny-1 rows
   std::vector<double> h_diag_, inv_k2_;  // per mode: alpha + beta k2 + 2 beta/hy^2, 1/k2 (0 for the mean)

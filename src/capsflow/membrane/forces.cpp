@@ -155,20 +155,39 @@ MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int
   for (std::size_t k = 0; k < verts.size(); ++k) vertex_entries_[fill[verts[k]]++] = static_cast<int>(k);
 }
 
-double MembraneForces::run(const std::vector<Vec3>& x, bool with_forces) {
-  s_.evaluate(x, jets_);
+// One parallel region for the whole evaluation (the surface, the per-point gradients, the gather
+// onto the vertices; two barriers between them) rather than one per loop: a region wakes the
+// sleeping threads, which costs 30-100 us on a VM (docs/performance.md). Called for a capsule
+// inside a loop over capsules, the region is an inactive nested one: the loops run on the
+// capsule's thread, as before.
+double MembraneForces::run(const std::vector<Vec3>& x, std::vector<Vec3>* F) {
   const int np = s_.point_count();
   const double* weights = s_.weights().data();
-#pragma omp parallel for schedule(static)
-  for (int p = 0; p < np; ++p) {
-    const PointGradient g = point_gradient(jets_[p], s_.weight(p), Jbar_[p], &gbar_inv_[3 * static_cast<std::size_t>(p)],
-                                           kappa_ref_[p], model_.shell ? &shell_ref_[p] : nullptr, model_);
-    point_in_plane_[p] = g.in_plane;
-    point_bending_[p] = g.bending;
-    if (!with_forces) continue;
-    for (int k = s_.begin(p); k < s_.end(p); ++k) {
-      const double* N = weights + 6 * static_cast<std::size_t>(k);
-      entry_gradient_[k] = N[1] * g.v1 + N[2] * g.v2 + N[3] * g.v11 + N[4] * g.v12 + N[5] * g.v22;
+  jets_.resize(static_cast<std::size_t>(np));
+  if (F != nullptr) F->resize(static_cast<std::size_t>(vertex_count_));
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int p = 0; p < np; ++p) jets_[p] = s_.evaluate_point(x, p);
+#pragma omp for schedule(static)
+    for (int p = 0; p < np; ++p) {
+      const PointGradient g = point_gradient(jets_[p], s_.weight(p), Jbar_[p], &gbar_inv_[3 * static_cast<std::size_t>(p)],
+                                             kappa_ref_[p], model_.shell ? &shell_ref_[p] : nullptr, model_);
+      point_in_plane_[p] = g.in_plane;
+      point_bending_[p] = g.bending;
+      if (F == nullptr) continue;
+      for (int k = s_.begin(p); k < s_.end(p); ++k) {
+        const double* N = weights + 6 * static_cast<std::size_t>(k);
+        entry_gradient_[k] = N[1] * g.v1 + N[2] * g.v2 + N[3] * g.v11 + N[4] * g.v12 + N[5] * g.v22;
+      }
+    }
+    if (F != nullptr) {
+#pragma omp for schedule(static) nowait
+      for (int v = 0; v < vertex_count_; ++v) {
+        Vec3 sum;
+        for (int i = vertex_offset_[v]; i < vertex_offset_[v + 1]; ++i) sum += entry_gradient_[vertex_entries_[i]];
+        (*F)[v] = -sum;
+      }
     }
   }
   in_plane_ = bending_ = 0;
@@ -179,18 +198,8 @@ double MembraneForces::run(const std::vector<Vec3>& x, bool with_forces) {
   return in_plane_ + bending_;
 }
 
-double MembraneForces::compute(const std::vector<Vec3>& x, std::vector<Vec3>& F) {
-  const double E = run(x, true);
-  F.resize(static_cast<std::size_t>(vertex_count_));
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < vertex_count_; ++v) {
-    Vec3 sum;
-    for (int i = vertex_offset_[v]; i < vertex_offset_[v + 1]; ++i) sum += entry_gradient_[vertex_entries_[i]];
-    F[v] = -sum;
-  }
-  return E;
-}
+double MembraneForces::compute(const std::vector<Vec3>& x, std::vector<Vec3>& F) { return run(x, &F); }
 
-double MembraneForces::energy(const std::vector<Vec3>& x) { return run(x, false); }
+double MembraneForces::energy(const std::vector<Vec3>& x) { return run(x, nullptr); }
 
 }  // namespace capsflow::membrane

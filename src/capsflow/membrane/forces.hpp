@@ -40,7 +40,7 @@ class MembraneForces {
 
 
  private:
-  double run(const std::vector<Vec3>& x, bool with_forces);
+  double run(const std::vector<Vec3>& x, std::vector<Vec3>* F);  // F: the forces too (else only the energy)
 
   const subdivision::SurfaceStencils& s_;
   MembraneModel model_;

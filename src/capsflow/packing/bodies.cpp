@@ -21,6 +21,25 @@ double revolution_support(const std::vector<std::array<double, 2>>& profile, dou
   return h;
 }
 
+// The meridian points that can give the maximum above: those no other point dominates (r' >= r
+// and z' >= z). Since sin, cos >= 0 and rounding is monotone, a dominated point's rounded
+// r sin + z cos never exceeds its dominator's, so the maximum over these is bitwise the maximum
+// over all. For the biconcave cell this drops the dimple (z grows with r there): about half the
+// points, and the packing calls the support function for every trial placement (a third of the
+// 74-cell set-up before).
+std::vector<std::array<double, 2>> undominated(std::vector<std::array<double, 2>> points) {
+  // By r descending (z descending among equal r): a point survives if its z beats every z so far.
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a[0] != b[0] ? a[0] > b[0] : a[1] > b[1]; });
+  std::vector<std::array<double, 2>> kept;
+  double best_z = -1e300;
+  for (const auto& p : points)
+    if (p[1] > best_z) {
+      kept.push_back(p);
+      best_z = p[1];
+    }
+  return kept;
+}
+
 // Least-volume spheroid (A, A, C) with sqrt(A^2 sin^2 + C^2 cos^2) >= h(theta) + m
 // for every theta. For each A >= h(pi/2) + m the least C follows from the
 // constraint; A is scanned and the best A^2 C kept. The constraint is met
@@ -62,7 +81,7 @@ double Shape::support(const Vec3& n) const {
   if (kind == Kind::ellipsoid)
     return std::sqrt(axes.x * axes.x * n.x * n.x + axes.y * axes.y * n.y * n.y + axes.z * axes.z * n.z * n.z);
   const double sin_t = std::sqrt(n.x * n.x + n.y * n.y), cos_t = std::abs(n.z);
-  return revolution_support(profile, sin_t, cos_t) + chord_margin;
+  return revolution_support(front, sin_t, cos_t) + chord_margin;
 }
 
 double Shape::radius() const {
@@ -105,6 +124,7 @@ Shape evans_fung_shape(double R0) {
   // Chords 2000 points apart (at most pi R0 / 4000) sag by (pi R0 / 4000)^2 / (8 r_c)
   // < 3e-7 R0 for the smallest radius of curvature r_c ~ 0.3 R0 (at the rim).
   s.chord_margin = 1e-6 * R0;
+  s.front = undominated(s.profile);
   s.volume = pi * R0 * R0 * R0 * (2.0 / 3.0 * EF::C0 + 4.0 / 15.0 * EF::C2 + 16.0 / 105.0 * EF::C4);
   return s;
 }

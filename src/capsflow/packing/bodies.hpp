@@ -29,6 +29,9 @@ struct Shape {
   std::vector<std::array<double, 2>> profile;
   double volume = 0;  // [a^3]
   double chord_margin = 0;  // revolution: added to the support for the chords between profile points [a]
+  // revolution: the profile points no other one dominates (r' >= r and z' >= z), the only ones
+  // the support can come from (bodies.cpp); set with the profile by evans_fung_shape.
+  std::vector<std::array<double, 2>> front;
 
   // max over the shape of x . n for a unit vector n in the body frame [a]
   // (for the revolution: over the profile points, plus chord_margin).
