@@ -112,6 +112,9 @@ add_test(NAME plot_diffusion COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR
 set_tests_properties(plot_diffusion PROPERTIES LABELS integration)
 capsflow_test(test_suspension_capsules LABEL unit SOURCES sim/suspension_test.cpp LIBS capsflow_sim)
 capsflow_test(test_allocation LABEL unit SOURCES sim/allocation_test.cpp LIBS capsflow_sim capsflow_config)
+capsflow_test(test_parallel_regions LABEL unit SOURCES sim/parallel_regions_test.cpp LIBS capsflow_sim capsflow_config OpenMP::OpenMP_CXX)
+# Its GOMP_parallel* definitions must interpose libgomp's for shared libraries too.
+target_link_options(test_parallel_regions PRIVATE -rdynamic)
 capsflow_test(test_run_loop LABEL unit SOURCES driver/run_loop_test.cpp LIBS capsflow_driver)
 add_test(NAME tools.ib_order_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/ib_order_report_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.ib_order_report PROPERTIES LABELS unit)

@@ -8,7 +8,9 @@
 // 2-core machine with one core busy, examples/suspension_rbc30.toml ran at
 // 2.37 steps/s on 2 threads against 3.44 on 1 thread; with the passive policy
 // at 4.16 (docs/performance.md, "Threads beside a busy core"). On an idle
-// machine the two policies are equal within the noise.
+// machine spinning is faster, by up to 1.4x on this VM when its wake-ups are
+// slow (65-160 us a region), which is why the step opens few regions
+// (docs/performance.md, "One region per solve").
 //
 // libgomp reads the variable once, when it is loaded, before main() runs. So
 // capsflow, when the user has chosen nothing, sets OMP_WAIT_POLICY=passive and

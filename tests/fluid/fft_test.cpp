@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -55,4 +56,54 @@ TEST(PlaneFft, InverseUndoesForwardUpToNxNz) {
     for (std::size_t q = 0; q < a.size(); ++q) err = std::max(err, std::abs(b[q] / (nx * nz) - a[q]));
     EXPECT_LT(err, 1e-14) << nx << "x" << nz;
   }
+}
+
+// The level-by-level transforms (fft.hpp): the levels a solver transforms itself inside its own
+// region are those of the whole-field call, and no thread count changes a bit. Odd Nx Nz puts the
+// levels' byte offsets in several alignment classes (a plan each). Catches: a level executed with
+// the plan of another alignment class, a wrong level offset, a thread split that drops or repeats
+// a level.
+TEST(PlaneFft, LevelsAreTheSameBitsForAnyThreadCountAndAnySplit) {
+  for (auto [nx, nz] : {std::pair{8, 8}, {9, 7}, {6, 5}}) {
+    const int levels = 11;
+    RealArray a(static_cast<std::size_t>(nx) * nz * levels);
+    for (std::size_t q = 0; q < a.size(); ++q) a[q] = std::cos(0.91 * q) + 0.01 * static_cast<double>(q % 5);
+    PlaneFft one(nx, nz, levels, 1, Planning::estimate);
+    const std::size_t n = one.modes_per_level() * levels;
+    SpectralArray ref(n);
+    one.forward(a.data(), ref.data());
+    for (int threads : {2, 3}) {
+      PlaneFft f(nx, nz, levels, threads, Planning::estimate);
+      SpectralArray s(n), parts(n);
+      f.forward(a.data(), s.data());
+      f.forward_levels(a.data(), parts.data(), 0, 4);  // a split of our own: 4 + 7 levels
+      f.forward_levels(a.data(), parts.data(), 4, levels);
+      for (std::size_t q = 0; q < n; ++q) {
+        ASSERT_EQ(s[q], ref[q]) << nx << "x" << nz << ", " << threads << " threads, entry " << q;
+        ASSERT_EQ(parts[q], ref[q]) << nx << "x" << nz << ", levels in two parts, entry " << q;
+      }
+      RealArray back(a.size()), back_parts(a.size());
+      SpectralArray s2(n);
+      std::copy(ref.data(), ref.data() + n, s2.data());
+      f.inverse(s.data(), back.data());
+      f.inverse_levels(s2.data(), back_parts.data(), 0, 5);
+      f.inverse_levels(s2.data(), back_parts.data(), 5, levels);
+      for (std::size_t q = 0; q < a.size(); ++q) ASSERT_EQ(back[q], back_parts[q]) << nx << "x" << nz << ", point " << q;
+    }
+  }
+}
+
+TEST(ThreadShare, CoversTheItemsOnceInThreadOrder) {
+  for (int n : {0, 1, 7, 64, 65})
+    for (int T : {1, 2, 3, 8}) {
+      int next = 0;
+      for (int t = 0; t < T; ++t) {
+        const ItemRange r = thread_share(n, t, T);
+        EXPECT_EQ(r.begin, next) << n << " items, " << T << " threads";
+        EXPECT_LE(r.end - r.begin, n / T + 1);
+        EXPECT_GE(r.end - r.begin, n / T);
+        next = r.end;
+      }
+      EXPECT_EQ(next, n);
+    }
 }

@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <utility>
 #include <cstdlib>
 #include <new>
 
 #include "capsflow/config/loader.hpp"
 #include "capsflow/sim/simulation.hpp"
+#include "small_cases.hpp"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -55,10 +57,7 @@ long allocations_per_steps(const config::Config& cfg, int warm_up, int steps, in
   return allocations.load() - before;
 }
 
-config::Config builtin(std::vector<std::string> o) {
-  o.insert(o.end(), {"domain.size=[8.0, 8.0, 8.0]", "grid.cells=[24, 24, 24]", "capsule[0].level=2", "time.t_end=1.0"});
-  return config::build(config::builtin_default(o));
-}
+config::Config builtin(std::vector<std::string> o) { return test_cases::small_builtin(std::move(o)); }
 
 }  // namespace
 

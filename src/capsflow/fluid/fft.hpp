@@ -11,7 +11,7 @@
 // the levels among the threads of its own parallel region (forward_levels / inverse_levels) and
 // put the transforms, the per-mode solves and the transforms back into one region with two
 // barriers, instead of one region per transform; with threads that sleep while they wait (capsflow's
-// default, apps/capsflow/wait_policy.hpp) each region costs a wake-up of 30-100 us on a VM
+// default, apps/capsflow/wait_policy.hpp) each region costs a wake-up of 65-160 us on this VM
 // (docs/performance.md). A level's arithmetic is also the same whichever thread does it, so the
 // transforms give bitwise the same result for any thread count. Looping a one-level plan is as fast
 // as the batched plan at 64 x 64 (0.57 against 0.62 ms for 64 levels, r2c, 1 thread) and gives the

@@ -157,7 +157,7 @@ MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int
 
 // One parallel region for the whole evaluation (the surface, the per-point gradients, the gather
 // onto the vertices; two barriers between them) rather than one per loop: a region wakes the
-// sleeping threads, which costs 30-100 us on a VM (docs/performance.md). Called for a capsule
+// sleeping threads, which costs 65-160 us on this VM (docs/performance.md). Called for a capsule
 // inside a loop over capsules, the region is an inactive nested one: the loops run on the
 // capsule's thread, as before.
 double MembraneForces::run(const std::vector<Vec3>& x, std::vector<Vec3>* F) {
