@@ -12,6 +12,7 @@ function(capsflow_test name)
 endfunction()
 
 capsflow_test(test_text LABEL unit SOURCES core/text_test.cpp LIBS capsflow_core)
+capsflow_test(test_thread_share LABEL unit SOURCES core/thread_share_test.cpp LIBS capsflow_core)
 capsflow_test(test_schema LABEL unit SOURCES config/schema_test.cpp LIBS capsflow_config)
 capsflow_test(test_value LABEL unit SOURCES config/value_test.cpp LIBS capsflow_config)
 capsflow_test(test_loader LABEL unit SOURCES config/loader_test.cpp LIBS capsflow_config)

@@ -66,7 +66,7 @@ config::Config builtin(std::vector<std::string> o) { return test_cases::small_bu
 
 }  // namespace
 
-TEST(ParallelRegions, TheWrapSeesRegions) {
+TEST(ParallelRegions, TheCounterSeesRegions) {
   const long before = regions.load();
   int sum = 0;
 #pragma omp parallel num_threads(2) reduction(+ : sum)

@@ -36,35 +36,16 @@ void BatchedTridiagonal::factor(int n, std::size_t m, const std::vector<double>&
 }
 
 void BatchedTridiagonal::solve(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const {
-  for (int r = 1; r < n_; ++r) eliminate(rhs, stride, r, m0, m1);
-  back_substitute(rhs, stride, m0, m1);
-}
-
-// Forward: y_r = b_r - L_{r,r-1} y_{r-1}.
-void BatchedTridiagonal::eliminate(Complex* rhs, std::size_t stride, int r, std::size_t m0, std::size_t m1) const {
-  const double e = off_[r - 1];
-  Complex* y = rhs + r * stride;
-  const Complex* yp = rhs + (r - 1) * stride;
-  const double* id = inv_d_.data() + (r - 1) * m_;
+  // Forward: y_r = b_r - L_{r,r-1} y_{r-1}.
+  for (int r = 1; r < n_; ++r) {
+    const double e = off_[r - 1];
+    Complex* y = rhs + r * stride;
+    const Complex* yp = rhs + (r - 1) * stride;
+    const double* id = inv_d_.data() + (r - 1) * m_;
 #pragma omp simd
-  for (std::size_t q = m0; q < m1; ++q) y[q] -= (e * id[q]) * yp[q];
-}
-
-void BatchedTridiagonal::eliminate(Complex* a, Complex* b, std::size_t stride, int r, std::size_t m0, std::size_t m1) const {
-  const double e = off_[r - 1];
-  Complex *ya = a + r * stride, *yb = b + r * stride;
-  const Complex *pa = a + (r - 1) * stride, *pb = b + (r - 1) * stride;
-  const double* id = inv_d_.data() + (r - 1) * m_;
-#pragma omp simd
-  for (std::size_t q = m0; q < m1; ++q) {
-    const double l = e * id[q];
-    ya[q] -= l * pa[q];
-    yb[q] -= l * pb[q];
+    for (std::size_t q = m0; q < m1; ++q) y[q] -= (e * id[q]) * yp[q];
   }
-}
-
-// Backward: x_r = y_r / D_r - L_{r+1,r} x_{r+1}.
-void BatchedTridiagonal::back_substitute(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const {
+  // Backward: x_r = y_r / D_r - L_{r+1,r} x_{r+1}.
   {
     Complex* x = rhs + (n_ - 1) * stride;
     const double* id = inv_d_.data() + (n_ - 1) * m_;
@@ -78,29 +59,6 @@ void BatchedTridiagonal::back_substitute(Complex* rhs, std::size_t stride, std::
     const double* id = inv_d_.data() + r * m_;
 #pragma omp simd
     for (std::size_t q = m0; q < m1; ++q) x[q] = id[q] * (x[q] - e * xn[q]);
-  }
-}
-
-void BatchedTridiagonal::back_substitute(Complex* a, Complex* b, std::size_t stride, std::size_t m0, std::size_t m1) const {
-  {
-    Complex *xa = a + (n_ - 1) * stride, *xb = b + (n_ - 1) * stride;
-    const double* id = inv_d_.data() + (n_ - 1) * m_;
-#pragma omp simd
-    for (std::size_t q = m0; q < m1; ++q) {
-      xa[q] *= id[q];
-      xb[q] *= id[q];
-    }
-  }
-  for (int r = n_ - 2; r >= 0; --r) {
-    const double e = off_[r];
-    Complex *xa = a + r * stride, *xb = b + r * stride;
-    const Complex *na = a + (r + 1) * stride, *nb = b + (r + 1) * stride;
-    const double* id = inv_d_.data() + r * m_;
-#pragma omp simd
-    for (std::size_t q = m0; q < m1; ++q) {
-      xa[q] = id[q] * (xa[q] - e * na[q]);
-      xb[q] = id[q] * (xb[q] - e * nb[q]);
-    }
   }
 }
 
@@ -131,28 +89,22 @@ void BatchedPentadiagonal::factor(int n, std::size_t m, const std::vector<double
 }
 
 void BatchedPentadiagonal::solve(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const {
-  for (int r = 1; r < n_; ++r) eliminate(rhs, stride, r, m0, m1);
-  back_substitute(rhs, stride, m0, m1);
-}
-
-// Forward: y_r = b_r - L_{r,r-1} y_{r-1} - L_{r,r-2} y_{r-2}.
-void BatchedPentadiagonal::eliminate(Complex* rhs, std::size_t stride, int r, std::size_t m0, std::size_t m1) const {
-  Complex* y = rhs + r * stride;
-  const Complex* y1 = rhs + (r - 1) * stride;
-  const double* l1 = l1_.data() + (r - 1) * m_;
-  if (r >= 2) {
-    const Complex* y2 = rhs + (r - 2) * stride;
-    const double* l2 = l2_.data() + (r - 2) * m_;
+  // Forward: y_r = b_r - L_{r,r-1} y_{r-1} - L_{r,r-2} y_{r-2}.
+  for (int r = 1; r < n_; ++r) {
+    Complex* y = rhs + r * stride;
+    const Complex* y1 = rhs + (r - 1) * stride;
+    const double* l1 = l1_.data() + (r - 1) * m_;
+    if (r >= 2) {
+      const Complex* y2 = rhs + (r - 2) * stride;
+      const double* l2 = l2_.data() + (r - 2) * m_;
 #pragma omp simd
-    for (std::size_t q = m0; q < m1; ++q) y[q] -= l1[q] * y1[q] + l2[q] * y2[q];
-  } else {
+      for (std::size_t q = m0; q < m1; ++q) y[q] -= l1[q] * y1[q] + l2[q] * y2[q];
+    } else {
 #pragma omp simd
-    for (std::size_t q = m0; q < m1; ++q) y[q] -= l1[q] * y1[q];
+      for (std::size_t q = m0; q < m1; ++q) y[q] -= l1[q] * y1[q];
+    }
   }
-}
-
-// Backward: x_r = y_r / D_r - L_{r+1,r} x_{r+1} - L_{r+2,r} x_{r+2}.
-void BatchedPentadiagonal::back_substitute(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const {
+  // Backward: x_r = y_r / D_r - L_{r+1,r} x_{r+1} - L_{r+2,r} x_{r+2}.
   for (int r = n_ - 1; r >= 0; --r) {
     Complex* x = rhs + r * stride;
     const double* id = inv_d_.data() + r * m_;

@@ -25,14 +25,6 @@ class BatchedTridiagonal {
   void factor(int n, std::size_t m, const std::vector<double>& diag, const std::vector<double>& off);
   // Solves in place; rhs[row*stride + mode], stride >= m.
   void solve(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const;
-  // The two sweeps of solve() apart, for a caller that fuses the forward sweep into the loop that
-  // builds the right-hand side (fewer passes over the spectra; the same arithmetic, so the same
-  // bits): eliminate(rhs, r) for r = 1, ..., n-1 in order once row r is final, then back_substitute.
-  // The two-right-hand-side versions do a and b in one pass.
-  void eliminate(Complex* rhs, std::size_t stride, int r, std::size_t m0, std::size_t m1) const;
-  void eliminate(Complex* a, Complex* b, std::size_t stride, int r, std::size_t m0, std::size_t m1) const;
-  void back_substitute(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const;
-  void back_substitute(Complex* a, Complex* b, std::size_t stride, std::size_t m0, std::size_t m1) const;
   int rows() const { return n_; }
 
  private:
@@ -49,9 +41,6 @@ class BatchedPentadiagonal {
   void factor(int n, std::size_t m, const std::vector<double>& a0, const std::vector<double>& a1,
               const std::vector<double>& a2);
   void solve(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const;
-  // As for BatchedTridiagonal: eliminate(rhs, r) for r = 1, ..., n-1 in order, then back_substitute.
-  void eliminate(Complex* rhs, std::size_t stride, int r, std::size_t m0, std::size_t m1) const;
-  void back_substitute(Complex* rhs, std::size_t stride, std::size_t m0, std::size_t m1) const;
   int rows() const { return n_; }
 
  private:

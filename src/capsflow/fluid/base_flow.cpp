@@ -86,9 +86,10 @@ void set_walls(const Grid& g, const BaseFlow& base, FlowField& f) {
 }
 
 void set_drive(const BaseFlow& base, StaggeredVector& f) {
-  std::fill(f.x.begin(), f.x.end(), base.drive);
-  std::fill(f.y.begin(), f.y.end(), 0.0);
-  std::fill(f.z.begin(), f.z.end(), 0.0);
+  const std::array<double, 3> g = base.drive_force();
+  std::fill(f.x.begin(), f.x.end(), g[0]);
+  std::fill(f.y.begin(), f.y.end(), g[1]);
+  std::fill(f.z.begin(), f.z.end(), g[2]);
 }
 
 }  // namespace capsflow::fluid

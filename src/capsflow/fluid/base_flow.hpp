@@ -20,6 +20,7 @@
 // is met by the parabola shifted by G hy^2/8 (docs/fluid.md derives it):
 //     u0_h(y_j) = c + s y_j + (G/2) (Ly^2/4 + hy^2/4 - y_j^2)   at the centre levels y_j,
 // which the Stokes and Navier-Stokes solvers reproduce to round-off (tests/fluid/base_flow_test.cpp).
+#include <array>
 #include <string>
 
 #include "capsflow/fluid/grid.hpp"
@@ -52,6 +53,8 @@ struct BaseFlow {
   // Shear rate du0/dy of the continuum profile at the bottom and top wall.
   double wall_rate_bottom(double ly) const { return wall_shear + drive * 0.5 * ly; }
   double wall_rate_top(double ly) const { return wall_shear - drive * 0.5 * ly; }
+  // The pressure gradient as the uniform body force (G, 0, 0) the solvers are given [mu shear rate / a].
+  std::array<double, 3> drive_force() const { return {drive, 0.0, 0.0}; }
   // Largest |u0| across the channel (the advective speed of the time-step limits).
   double max_speed(double ly) const;
   // Flow rate per unit span of the discrete profile, sum_j hy u0_h(y_j) (the value fluid.csv reports).
@@ -64,8 +67,8 @@ struct BaseFlow {
 void set_laminar(const Grid& g, const BaseFlow& base, FlowField& f);
 // u = c + s y (the walls' part only), v = w = 0, p = 0: the field the solvers perturb.
 void set_walls(const Grid& g, const BaseFlow& base, FlowField& f);
-// f = (G, 0, 0): the pressure gradient as the uniform body force the solvers are given; the
-// immersed-boundary force is spread on top of it.
+// f = drive_force() everywhere; the immersed-boundary force is spread on top of it (the coupled
+// step sets it in the spreading's own region instead: ib::MarkerTransfer::locate_and_spread).
 void set_drive(const BaseFlow& base, StaggeredVector& f);
 
 }  // namespace capsflow::fluid

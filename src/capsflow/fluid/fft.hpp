@@ -26,6 +26,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "capsflow/core/thread_share.hpp"
+
 namespace capsflow::fluid {
 
 using Complex = std::complex<double>;
@@ -57,16 +59,6 @@ class PlaneFft {
   std::vector<void*> forward_plans_, inverse_plans_;  // one per alignment class of the level offsets
   std::vector<int> plan_of_level_;
 };
-
-// The share of thread t of T in n items: contiguous, sizes differing by at most one, in thread order.
-struct ItemRange {
-  int begin, end;
-};
-inline ItemRange thread_share(int n, int t, int T) {
-  const int base = n / T, extra = n % T;
-  const int begin = t * base + (t < extra ? t : extra);
-  return {begin, begin + base + (t < extra ? 1 : 0)};
-}
 
 // Complex buffer aligned for FFTW, allocated once; n complex numbers.
 class SpectralArray {

@@ -14,7 +14,8 @@ namespace {
 // Modes per call of solve_modes. Its passes read runs of kBlock contiguous modes on each of the
 // Ny levels (33 KB apart at 64^3); runs of 4 KB and more let the hardware prefetcher stream them:
 // the per-mode solves took 0.94 of the time of the transforms with 64 modes, 0.76 with 128 and
-// 0.70-0.73 with 256-1024 (built-in case, 1 thread, perf; 2026-12-19).
+// 0.70-0.73 with 256-1024 (built-in case, 1 thread, perf; 2026-12-19). Fusing solve_modes' passes
+// level by level was tried as well and gained nothing measurable (0.70-0.74 either way).
 constexpr std::size_t kBlock = 256;
 
 // Entry (c, c2) of H_c = alpha + beta k2 - beta D_yy on the centre levels 0..n-1, with the wall
@@ -59,8 +60,7 @@ StokesSolver::StokesSolver(const Grid& grid, StokesCoefficients c, int threads, 
       su_(modes_ * grid.ny),
       sv_(modes_ * (grid.ny + 1)),
       sw_(modes_ * grid.ny),
-      sp_(modes_ * grid.ny),
-      mean_force_y_(static_cast<std::size_t>(grid.ny) + 1) {
+      sp_(modes_ * grid.ny) {
   if (!(c.alpha >= 0) || !(c.beta > 0))
     throw ConfigError("Stokes solver needs alpha >= 0 and beta > 0");
   factorise();
@@ -123,15 +123,7 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
   const Complex* gz = sym_.gz.data();
   const double* k2 = sym_.k2.data();
 
-  // The passes are fused level by level (two sweeps up, two down, instead of eleven passes over
-  // the block's spectra; the per-mode solves were 28 % of a one-thread step of the built-in case):
-  // each value is computed by the same operations in the same order as in separate passes.
-  // The mean mode's y-force first: pass A overwrites it.
-  if (m0 == 0)
-    for (int j = 0; j <= n; ++j) mean_force_y_[j] = fv[j * M];
-  // A. Upwards, level c: normalise; r_c = -(conj(gx) fx + conj(gz) fz) into the pressure buffer;
-  //    the v system's right-hand side on face c, k2 f_y + (r_c - r_{c-1})/hy, and its forward
-  //    elimination (row c-1 of the interior-face system).
+  // 1. Normalise; r = -(conj(gx) fx + conj(gz) fz) into the pressure buffer.
   for (int c = 0; c < n; ++c) {
     Complex *u = fu + c * M, *w = fw + c * M, *r = fp + c * M;
 #pragma omp simd
@@ -140,24 +132,23 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
       w[q] *= s;
       r[q] = -(std::conj(gx[q]) * u[q] + std::conj(gz[q]) * w[q]);
     }
-    if (c == 0) continue;
-    Complex* v = fv + c * M;
-    const Complex* rm = fp + (c - 1) * M;
+  }
+  // The mean mode needs the y-force before step 2 overwrites it; its v is 0 (set after step 3).
+  if (m0 == 0) solve_mean_mode();
+  // 2. Right-hand side of the v system: k2 f_y + (r_j - r_{j-1})/hy on interior faces.
+  for (int j = 1; j < n; ++j) {
+    Complex* v = fv + j * M;
+    const Complex *r = fp + j * M, *rm = fp + (j - 1) * M;
 #pragma omp simd
     for (std::size_t q = m0; q < m1; ++q) v[q] = k2[q] * (s * v[q]) + (r[q] - rm[q]) * ihy;
-    if (c >= 2) a_face_.eliminate(fv + M, M, c - 1, m0, m1);
   }
   std::fill(fv + m0, fv + m1, Complex(0.0));
   std::fill(fv + n * M + m0, fv + n * M + m1, Complex(0.0));
-  // B. Downwards: v on the interior faces.
-  a_face_.back_substitute(fv + M, M, m0, m1);
-  if (m0 == 0) {
+  // 3. v on the interior faces.
+  a_face_.solve(fv + M, M, m0, m1);
+  if (m0 == 0)
     for (int j = 0; j <= n; ++j) fv[j * M] = 0.0;
-    solve_mean_mode();
-  }
-  // C. Upwards, level c: p_c = -(r_c + (H_c q)_c)/k2, q = D v at centres, ghosts q_{-1} = -q_0,
-  //    q_n = -q_{n-1}; the right-hand sides f_x - gx p, f_z - gz p of H_c u = ..., H_c w = ...,
-  //    and their forward elimination.
+  // 4. p_c = -(r_c + (H_c q)_c)/k2, q = D v at centres, ghosts q_{-1} = -q_0, q_n = -q_{n-1}.
   const std::size_t q0 = std::max<std::size_t>(m0, 1);  // the mean mode is done on its own
   const double* ik2 = inv_k2_.data();
   const double* hd = h_diag_.data();
@@ -176,16 +167,19 @@ void StokesSolver::solve_modes(std::size_t m0, std::size_t m1) {
       const Complex hq = (hd[q] + wall) * qc - b * (qm + qp);
       p[q] = -(p[q] + hq) * ik2[q];
     }
+  }
+  // 5. u, w from H_c u = f_x - gx p, H_c w = f_z - gz p.
+  for (int c = 0; c < n; ++c) {
     Complex *u = fu + c * M, *w = fw + c * M;
+    const Complex* p = fp + c * M;
 #pragma omp simd
     for (std::size_t q = m0; q < m1; ++q) {
       u[q] -= gx[q] * p[q];
       w[q] -= gz[q] * p[q];
     }
-    if (c >= 1) h_centre_.eliminate(fu, fw, M, c, m0, m1);
   }
-  // D. Downwards: u and w.
-  h_centre_.back_substitute(fu, fw, M, m0, m1);
+  h_centre_.solve(fu, M, m0, m1);
+  h_centre_.solve(fw, M, m0, m1);
 }
 
 void StokesSolver::solve_mean_mode() {
@@ -194,12 +188,12 @@ void StokesSolver::solve_mean_mode() {
   const int n = grid_.ny;
   const std::size_t M = modes_;
   const double s = 1.0 / (static_cast<double>(grid_.nx) * grid_.nz);
-  const Complex* fv = mean_force_y_.data();  // saved by solve_modes before it is overwritten
+  const Complex* fv = sv_.data();
   Complex* fp = sp_.data();
   fp[0] = 0.0;
   Complex sum = 0.0;
   for (int j = 1; j < n; ++j) {
-    fp[j * M] = fp[(j - 1) * M] + grid_.hy * s * fv[j];
+    fp[j * M] = fp[(j - 1) * M] + grid_.hy * s * fv[j * M];
     sum += fp[j * M];
   }
   const Complex mean = sum / static_cast<double>(n);

@@ -87,7 +87,6 @@ class StokesSolver {
   ModeSymbols sym_;
   PlaneFft fft_centre_, fft_yface_;
   SpectralArray su_, sv_, sw_, sp_;  // spectra [level][mode]
-  std::vector<Complex> mean_force_y_;  // the mean mode's f_y on the y-faces, kept for solve_mean_mode
   BatchedTridiagonal h_centre_;      // H_c for all modes, Ny rows
   BatchedPentadiagonal a_face_;      // k2 H_f + D^T H_c D, Ny-1 rows
   std::vector<double> h_diag_, inv_k2_;  // per mode: alpha + beta k2 + 2 beta/hy^2, 1/k2 (0 for the mean)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "capsflow/core/thread_share.hpp"
 #include "capsflow/ib/transfer.hpp"
 
 namespace capsflow::ib {
@@ -16,19 +17,16 @@ bool same_axis(const Axis& a, const Axis& b) {
 
 const Axis& axis_of(const Lattice& L, int k) { return k == 0 ? L.x : (k == 1 ? L.y : L.z); }
 
-// This thread's block of the n levels (contiguous, so each level is owned by one thread).
-std::pair<int, int> levels_of_thread(int n) {
-  const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-  return {static_cast<int>(static_cast<long>(n) * t / nt), static_cast<int>(static_cast<long>(n) * (t + 1) / nt)};
-}
+// This thread's block of n items (contiguous, so each level or marker is owned by one thread).
+ItemRange share_of_this_thread(int n) { return thread_share(n, omp_get_thread_num(), omp_get_num_threads()); }
 
 // Calls f(c, i, m) for this thread's static block of the markers m of all capsules (capsule c's
 // markers are [offset[c], offset[c+1]), i = m - offset[c]), in order; call inside a parallel region.
 template <class F>
 void for_markers_of_thread(const std::vector<std::size_t>& offset, F f) {
-  const std::size_t n = offset.back(), ncap = offset.size() - 1;
-  const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads()), t = static_cast<std::size_t>(omp_get_thread_num());
-  const std::size_t m0 = n * t / nt, m1 = n * (t + 1) / nt;
+  const std::size_t ncap = offset.size() - 1;
+  const ItemRange own = share_of_this_thread(static_cast<int>(offset.back()));
+  const std::size_t m0 = static_cast<std::size_t>(own.begin), m1 = static_cast<std::size_t>(own.end);
   std::size_t c = static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), m0) - offset.begin()) - 1;
   for (std::size_t m = m0; m < m1; ++m) {
     while (c + 1 < ncap && m >= offset[c + 1]) ++c;
@@ -114,7 +112,7 @@ void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& f
   for (int d = 0; d < 3; ++d) {
     const Lattice& L = lattices_[d];
     const double inv_volume = 1.0 / L.cell_volume();
-    const auto [j0, j1] = levels_of_thread(L.y.n);
+    const auto [j0, j1] = share_of_this_thread(L.y.n);
     double* field = fields[d];
     if (set_to != nullptr) std::fill(field + L.index(j0, 0, 0), field + L.index(j1, 0, 0), (*set_to)[d]);
     for (int c = 0; c < ncap; ++c) {
@@ -140,9 +138,10 @@ void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& f
   }
 }
 
-void MarkerTransfer::spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields) const {
+void MarkerTransfer::spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
+                            const std::array<double, 3>* set_to) const {
 #pragma omp parallel
-  spread_share(forces, fields, nullptr);
+  spread_share(forces, fields, set_to);
 }
 
 // One region: the weights, a barrier (a level's sum needs every marker's weights), the spread. A

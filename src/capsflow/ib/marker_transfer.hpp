@@ -38,13 +38,15 @@ class MarkerTransfer {
   void locate(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names);
 
   // fields[d] += sum_I F_I[d] D_h(x - X_I) on lattice d (F [mu shear rate a^2]; fields: force per volume).
-  void spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields) const;
+  // With set_to, every level of lattice d is first set to (*set_to)[d] by the thread that owns it
+  // (fields[d] = set_to[d] + sum_I ...): no serial pass over the fields before the spread.
+  void spread(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
+              const std::array<double, 3>* set_to = nullptr) const;
 
-  // locate(sets, names), then spread(forces, fields) with every level of the lattices first set to
-  // set_to[d] (fields[d] = set_to[d] + sum_I ...), in one parallel region instead of two, and
-  // without a serial pass to fill the fields before it. Levels of a field outside its lattice (the
-  // wall levels of the y-faces, when fields[1] starts at the first interior face) are not touched.
-  // The same bits as filling the fields, locate and spread.
+  // locate(sets, names), then spread(forces, fields, &set_to), in one parallel region instead of
+  // two. Levels of a field outside its lattice (the wall levels of the y-faces, when fields[1]
+  // starts at the first interior face) are not touched, here or in spread(). The same bits as
+  // filling the fields, locate and spread.
   void locate_and_spread(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names,
                          const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
                          const std::array<double, 3>& set_to);

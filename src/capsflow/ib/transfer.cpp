@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/thread_share.hpp"
 #include "capsflow/ib/stencil.hpp"
 
 namespace capsflow::ib {
@@ -80,8 +81,7 @@ void spread(const Lattice& L, Kernel kernel, const std::vector<Vec3>& points, co
 #pragma omp parallel
   {
     // This thread's y-levels: a contiguous block, so each grid value is owned by one thread.
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    const int j0 = static_cast<int>(static_cast<long>(L.y.n) * t / nt), j1 = static_cast<int>(static_cast<long>(L.y.n) * (t + 1) / nt);
+    const auto [j0, j1] = thread_share(L.y.n, omp_get_thread_num(), omp_get_num_threads());
     for (int p = 0; p < np; ++p) {
       const Stencil3D& s = st[p];
       const double f = values[p] * inv_volume;

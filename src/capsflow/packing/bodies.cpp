@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "capsflow/mesh/shapes.hpp"
 
@@ -108,25 +109,32 @@ Shape ellipsoid_shape(const Vec3& axes) {
   return s;
 }
 
-Shape evans_fung_shape(double R0) {
-  using EF = mesh::EvansFung;
+Shape revolution_shape(std::vector<std::array<double, 2>> profile, double chord_margin, double volume) {
   Shape s;
   s.kind = Shape::Kind::revolution;
+  s.front = undominated(profile);
+  s.profile = std::move(profile);
+  s.chord_margin = chord_margin;
+  s.volume = volume;
+  return s;
+}
+
+Shape evans_fung_shape(double R0) {
+  using EF = mesh::EvansFung;
   // Meridian points evenly spaced in the sphere angle phi (r = R0 sin phi),
   // which crowds them at the rim where the profile turns fastest.
   constexpr int n = 2000;
+  std::vector<std::array<double, 2>> profile;
   for (int k = 0; k <= n; ++k) {
     const double r = R0 * std::sin(0.5 * pi * k / n);
-    s.profile.push_back({r, EF::half_thickness(r, R0)});
+    profile.push_back({r, EF::half_thickness(r, R0)});
   }
   // V = 2 pi int_0^R0 2 z(r) r dr = pi R0^3 int_0^1 sqrt(1-u) (C0 + C2 u + C4 u^2) du
   //   = pi R0^3 (2/3 C0 + 4/15 C2 + 16/105 C4)   (u = (r/R0)^2).
   // Chords 2000 points apart (at most pi R0 / 4000) sag by (pi R0 / 4000)^2 / (8 r_c)
   // < 3e-7 R0 for the smallest radius of curvature r_c ~ 0.3 R0 (at the rim).
-  s.chord_margin = 1e-6 * R0;
-  s.front = undominated(s.profile);
-  s.volume = pi * R0 * R0 * R0 * (2.0 / 3.0 * EF::C0 + 4.0 / 15.0 * EF::C2 + 16.0 / 105.0 * EF::C4);
-  return s;
+  return revolution_shape(std::move(profile), 1e-6 * R0,
+                          pi * R0 * R0 * R0 * (2.0 / 3.0 * EF::C0 + 4.0 / 15.0 * EF::C2 + 16.0 / 105.0 * EF::C4));
 }
 
 }  // namespace capsflow::packing

@@ -30,7 +30,8 @@ struct Shape {
   double volume = 0;  // [a^3]
   double chord_margin = 0;  // revolution: added to the support for the chords between profile points [a]
   // revolution: the profile points no other one dominates (r' >= r and z' >= z), the only ones
-  // the support can come from (bodies.cpp); set with the profile by evans_fung_shape.
+  // the support can come from (bodies.cpp); derived from the profile by revolution_shape, the one
+  // way to build a revolution body.
   std::vector<std::array<double, 2>> front;
 
   // max over the shape of x . n for a unit vector n in the body frame [a]
@@ -45,6 +46,9 @@ struct Shape {
 
 Shape sphere_shape();                    // radius 1
 Shape ellipsoid_shape(const Vec3& axes);
+// A body of revolution from its upper meridian (see Shape::profile) [a], the margin added for the
+// chords between the points [a] and its volume [a^3]; computes Shape::front.
+Shape revolution_shape(std::vector<std::array<double, 2>> profile, double chord_margin, double volume);
 // Evans-Fung cell with rim radius R0, symmetry axis body z (mesh/shapes.hpp).
 Shape evans_fung_shape(double R0);
 

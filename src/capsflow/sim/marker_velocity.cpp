@@ -1,6 +1,5 @@
 #include "capsflow/sim/marker_velocity.hpp"
 
-#include <algorithm>
 #include <array>
 
 #include "capsflow/fluid/operators.hpp"
@@ -36,10 +35,12 @@ void MarkerVelocity::spread_tangential(const ib::MarkerTransfer& transfer, const
     const auto& nc = normals[c];
     for (std::size_t i = 0; i < F.size(); ++i) tangential_[c][i] = F[i] - dot(F[i], nc[i]) * nc[i];
   });
+  // S (P_t F) from zero, each thread zeroing its own levels; y: past the bottom wall level (the wall
+  // levels stay 0 from the construction).
   auto& t = tangential_field_;
-  for (auto* a : {&t.x, &t.y, &t.z}) std::fill(a->begin(), a->end(), 0.0);
-  const std::array<double*, 3> fields{t.x.data(), t.y.data() + grid_.plane(), t.z.data()};  // y: past the bottom wall level
-  transfer.spread(tangential_sets_, fields);
+  const std::array<double*, 3> fields{t.x.data(), t.y.data() + grid_.plane(), t.z.data()};
+  const std::array<double, 3> zero{0.0, 0.0, 0.0};
+  transfer.spread(tangential_sets_, fields, &zero);
   transfer.interpolate({fields[0], fields[1], fields[2]}, g_sets_);
 }
 

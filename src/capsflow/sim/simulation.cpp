@@ -192,11 +192,11 @@ void Simulation::spread_forces() {
     marker_sets_[c] = &capsules_[c].x;
     force_sets_[c] = &capsules_[c].F;
   }
-  // f = the pressure gradient G e_x (0 in shear; fluid::set_drive) + the membranes' force, set and
-  // spread in one parallel region. y: the lattice starts at the first interior face; the wall
-  // levels of f_.y are 0 from the construction and nothing writes them.
+  // f = the pressure gradient as a body force (0 in shear) + the membranes' force, set and spread
+  // in one parallel region. y: the lattice starts at the first interior face; the wall levels of
+  // f_.y are 0 from the construction and nothing writes them.
   transfer_->locate_and_spread(marker_sets_, marker_names_, force_sets_,
-                               {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()}, {base_.drive, 0.0, 0.0});
+                               {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()}, base_.drive_force());
   if (!marker_velocity_->needs_normals()) return;
   // The kink term's g_I at X^n (sim/marker_velocity.hpp), with the control-mesh normals there.
   for_each_capsule(static_cast<int>(capsules_.size()), [this](int c) {

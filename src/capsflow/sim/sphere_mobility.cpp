@@ -1,6 +1,6 @@
 #include "capsflow/sim/sphere_mobility.hpp"
 
-#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -48,8 +48,8 @@ SphereMobility sphere_mobility(int n, double box, int level, ib::Kernel kernel, 
     MarkerVelocity velocity(grid, kernel, choice);
     std::vector<Vec3> F(N), U(N);
     for (std::size_t i = 0; i < N; ++i) F[i] = A[i] * f[i];
-    for (auto* a : {&force.x, &force.y, &force.z}) std::fill(a->begin(), a->end(), 0.0);
-    transfer.spread({&F}, {force.x.data(), force.y.data() + grid.plane(), force.z.data()});
+    const std::array<double, 3> zero{0.0, 0.0, 0.0};
+    transfer.spread({&F}, {force.x.data(), force.y.data() + grid.plane(), force.z.data()}, &zero);
     stokes.solve_perturbation(force, u, p);
     velocity.spread_tangential(transfer, normal_sets, {&F});
     velocity.interpolate(transfer, u, 0.0, 0.0, normal_sets, {1.0}, {&U});
