@@ -21,6 +21,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# MPI (issue #16): OpenMPI. A run without mpirun is one rank (src/capsflow/core/mpi_session.hpp).
+# The slab solver exchanges its spectra with MPI_Alltoallv, not FFTW-MPI's transposes
+# (src/capsflow/fluid/slab_stokes.hpp says why), so libfftw3_mpi is not linked.
+find_package(MPI REQUIRED COMPONENTS CXX)
 # FFTW plans are single-threaded: the solvers share the y-levels among their own OpenMP threads
 # (src/capsflow/fluid/fft.hpp), so neither libfftw3_omp nor libfftw3_threads is linked.
 

@@ -12,3 +12,6 @@ target_link_libraries(suspension_bench PRIVATE capsflow_driver capsflow_app caps
 target_compile_definitions(suspension_bench PRIVATE CAPSFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(ib_mobility ib_mobility.cpp)
 target_link_libraries(ib_mobility PRIVATE capsflow_sim capsflow_options fmt::fmt)
+# The MPI slab Stokes solve against the threaded one (mpirun -np P slab_bench N --threads T).
+add_executable(slab_bench slab_bench.cpp)
+target_link_libraries(slab_bench PRIVATE capsflow_fluid capsflow_app capsflow_options)

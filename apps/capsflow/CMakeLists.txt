@@ -1,7 +1,7 @@
 add_library(capsflow_app STATIC case_plan.cpp run_command.cpp post_analysis.cpp motion_summary.cpp pair_summary.cpp
   case_runner.cpp campaign_file.cpp sweep.cpp bifurcate_bisection.cpp bifurcate.cpp info.cpp surface_command.cpp
   material_command.cpp cli.cpp signals.cpp plots.cpp analyze_command.cpp memory_check.cpp
-  wait_policy.cpp mesh_command.cpp)
+  wait_policy.cpp mesh_command.cpp launcher.cpp)
 target_include_directories(capsflow_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(capsflow_app
   PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_fluid capsflow_sim capsflow_driver

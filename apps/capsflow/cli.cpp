@@ -10,6 +10,7 @@
 #include "capsflow/core/build_info.hpp"
 #include "capsflow/core/error.hpp"
 #include "bifurcate.hpp"
+#include "launcher.hpp"
 #include "analyze_command.hpp"
 #include "mesh_command.hpp"
 #include "commands.hpp"
@@ -261,6 +262,7 @@ int dispatch(int argc, const char* const* argv) {
 
 int main_cli(int argc, const char* const* argv) {
   try {
+    refuse_several_ranks();
     return dispatch(argc, argv);
   } catch (const Error& e) {
     std::cerr << "capsflow: " << category_name(e.category()) << ": " << e.what() << '\n';

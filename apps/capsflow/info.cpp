@@ -3,6 +3,7 @@
 #include <fftw3.h>
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <mpi.h>
 #include <omp.h>
 #include <toml++/toml.h>
 
@@ -12,6 +13,19 @@
 #include "wait_policy.hpp"
 
 namespace capsflow::app {
+namespace {
+
+// The MPI library's own version line (callable before MPI_Init), its first line only.
+std::string mpi_library() {
+  char text[MPI_MAX_LIBRARY_VERSION_STRING];
+  int length = 0;
+  MPI_Get_library_version(text, &length);
+  std::string s(text, static_cast<std::size_t>(length));
+  const auto end = s.find_first_of(",\n");
+  return s.substr(0, end);
+}
+
+}  // namespace
 
 std::string info_text() {
   const auto& b = build_info();
@@ -24,6 +38,7 @@ std::string info_text() {
                    omp_get_max_threads(), omp_get_num_procs());
   s += fmt::format("openmp waiting  {}\n", wait_policy_in_effect());
   s += fmt::format("fftw            {}\n", fftw_version);
+  s += fmt::format("mpi             {}\n", mpi_library());
   s += fmt::format("hdf5            {}.{}.{}\n", h5_major, h5_minor, h5_release);
   s += fmt::format("eigen           {}.{}.{}\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
   s += fmt::format("toml++          {}.{}.{}\n", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH);

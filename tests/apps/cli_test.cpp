@@ -89,8 +89,21 @@ TEST_F(Cli, VersionHelpInfo) {
   for (const char* sub : {"run", "resume", "info", "config"}) EXPECT_OUTPUT_HAS(h, sub);
   auto i = capsflow("info");
   EXPECT_EQ(i.code, 0);
-  for (const char* lib : {"git", "fftw-3", "hdf5", "openmp", "threads"}) EXPECT_OUTPUT_HAS(i, lib);
+  for (const char* lib : {"git", "fftw-3", "hdf5", "openmp", "threads", "mpi "}) EXPECT_OUTPUT_HAS(i, lib);
   EXPECT_NE(capsflow("").code, 0) << "no subcommand must not succeed silently";
+}
+
+// Under mpirun with several ranks every rank would run the whole case into the same directory:
+// refused before anything is written, with the reason (apps/capsflow/launcher.hpp). One rank runs.
+TEST_F(Cli, SeveralMpiRanksAreRefusedUntilCasesAreSplit) {
+  auto four = capsflow_in("OMPI_COMM_WORLD_SIZE=4", "run --dry-run --out " + (dir / "four").string());
+  EXPECT_EQ(four.code, 5) << four.output;
+  EXPECT_OUTPUT_HAS(four, "started on 4 MPI ranks");
+  EXPECT_FALSE(std::filesystem::exists(dir / "four"));
+  auto slurm = capsflow_in("PMI_SIZE=3", "info");
+  EXPECT_EQ(slurm.code, 5) << slurm.output;
+  auto one = capsflow_in("OMPI_COMM_WORLD_SIZE=1", "run --dry-run --out " + (dir / "one").string());
+  EXPECT_EQ(one.code, 0) << one.output;
 }
 
 // Spinning OpenMP threads halve the speed beside a busy core (apps/capsflow/wait_policy.hpp):

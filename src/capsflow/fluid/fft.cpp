@@ -7,19 +7,17 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
-#include <mutex>
 #include <new>
 
 #include "capsflow/core/error.hpp"
 
 namespace capsflow::fluid {
-namespace {
-
-// The FFTW planner is not thread-safe (executing plans is).
-std::mutex& planner_mutex() {
+std::mutex& fftw_planner_mutex() {
   static std::mutex m;
   return m;
 }
+
+namespace {
 
 // The alignment class of level l: its byte offsets modulo 64 in the real and the complex array.
 // Arrays are 64-byte aligned (fft.hpp), so this is the level's fftw_alignment_of, or finer.
@@ -31,6 +29,7 @@ std::size_t alignment_class(std::size_t level, std::size_t real_bytes, std::size
 
 PlaneFft::PlaneFft(int nx, int nz, int levels, int threads, Planning planning)
     : nx_(nx), nz_(nz), levels_(levels), threads_(threads < 1 ? 1 : threads) {
+  if (levels <= 0) return;  // an MPI rank that holds no levels (slab.hpp) transforms nothing
   const std::size_t real_bytes = points_per_level() * sizeof(double), complex_bytes = modes_per_level() * sizeof(Complex);
   // The classes repeat with a period of at most 8 levels (8-byte steps modulo 64).
   const std::size_t scratch_levels = std::min<std::size_t>(static_cast<std::size_t>(levels), 8);
@@ -43,7 +42,7 @@ PlaneFft::PlaneFft(int nx, int nz, int levels, int threads, Planning planning)
   std::vector<std::size_t> classes;
   bool failed = false;
   {
-    std::lock_guard<std::mutex> lock(planner_mutex());
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     for (std::size_t l = 0; l < static_cast<std::size_t>(levels); ++l) {
       const std::size_t key = alignment_class(l, real_bytes, complex_bytes);
       const auto found = std::find(classes.begin(), classes.end(), key);
@@ -69,7 +68,7 @@ PlaneFft::PlaneFft(int nx, int nz, int levels, int threads, Planning planning)
 }
 
 PlaneFft::~PlaneFft() {
-  std::lock_guard<std::mutex> lock(planner_mutex());
+  std::lock_guard<std::mutex> lock(fftw_planner_mutex());
   for (void* p : forward_plans_)
     if (p != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(p));
   for (void* p : inverse_plans_)

@@ -24,6 +24,7 @@
 // 64-byte aligned (RealArray, and the solvers' spectral buffers).
 #include <complex>
 #include <cstddef>
+#include <mutex>
 #include <vector>
 
 #include "capsflow/core/thread_share.hpp"
@@ -33,6 +34,10 @@ namespace capsflow::fluid {
 using Complex = std::complex<double>;
 
 enum class Planning { estimate, measure };
+
+// The FFTW planner is not thread-safe (executing plans is): every plan of capsflow, serial or
+// MPI, is made and destroyed under this lock.
+std::mutex& fftw_planner_mutex();
 
 class PlaneFft {
  public:

@@ -5,9 +5,6 @@
 #include "capsflow/fluid/stokes.hpp"
 
 namespace capsflow::fluid {
-namespace {
-constexpr std::size_t kBlock = 256;  // modes per thread work item, as in stokes.cpp (why: there)
-}  // namespace
 
 NeumannPoisson::NeumannPoisson(const Grid& grid, int threads, Planning planning)
     : grid_(grid),
@@ -38,9 +35,9 @@ void NeumannPoisson::solve(const RealArray& rhs, RealArray& phi) {
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t q = 0; q < total; ++q) spectrum_[q] *= s;
   for (int r = 0; r < grid_.ny; ++r) mean_rhs_[r] = -spectrum_[r * modes_].real();  // plane mean of r
-  const std::size_t blocks = (modes_ + kBlock - 1) / kBlock;
+  const std::size_t blocks = (modes_ + kModesPerBlock - 1) / kModesPerBlock;
 #pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::size_t b = 0; b < blocks; ++b) a_.solve(spectrum_.data(), modes_, b * kBlock, std::min(modes_, (b + 1) * kBlock));
+  for (std::size_t b = 0; b < blocks; ++b) a_.solve(spectrum_.data(), modes_, b * kModesPerBlock, std::min(modes_, (b + 1) * kModesPerBlock));
   solve_mean_mode();
   fft_.inverse(spectrum_.data(), phi.data());
 }

@@ -18,29 +18,17 @@
 // y-momentum (mean pressure zero). The result satisfies the discrete equations to round-off.
 // Forces on the wall faces (v levels 0 and Ny) do no work and are ignored.
 //
-// All factorisations are computed in the constructor; memory: 3 doubles per (mode, interior face)
+// The per-mode part is mode_solver.hpp's. All factorisations are computed in the constructor; memory: 3 doubles per (mode, interior face)
 // for the pentadiagonal, 1 per (mode, centre level) for the tridiagonal, plus 4 complex spectra.
 #include <cstddef>
 #include <vector>
 
-#include "capsflow/fluid/banded.hpp"
 #include "capsflow/fluid/base_flow.hpp"
 #include "capsflow/fluid/fft.hpp"
 #include "capsflow/fluid/grid.hpp"
+#include "capsflow/fluid/mode_solver.hpp"
 
 namespace capsflow::fluid {
-
-struct StokesCoefficients {
-  double alpha = 0.0;  // coefficient of u (rho/dt), >= 0
-  double beta = 1.0;   // coefficient of -Lap u (viscosity, or viscosity/2 for Crank-Nicolson), > 0
-};
-
-// The x-z Fourier symbols of the staggered operators, per mode of the half spectrum.
-struct ModeSymbols {
-  std::vector<Complex> gx, gz;  // gradient centre -> face (x, z); divergence symbol is -conj
-  std::vector<double> k2;       // modified wavenumber squared |gx|^2 + |gz|^2, units 1/length^2
-  explicit ModeSymbols(const Grid& g);
-};
 
 class StokesSolver {
  public:
@@ -61,14 +49,13 @@ class StokesSolver {
   void set_coefficients(StokesCoefficients c);
 
   const Grid& grid() const { return grid_; }
-  StokesCoefficients coefficients() const { return c_; }
+  StokesCoefficients coefficients() const { return modes_solver_.coefficients(); }
   int threads() const { return threads_; }
-  const ModeSymbols& symbols() const { return sym_; }
+  const ModeSymbols& symbols() const { return modes_solver_.symbols(); }
   // Bytes held by factorisations and spectral buffers.
   std::size_t memory_bytes() const;
 
  private:
-  void factorise();
   void solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls);
   struct LevelShare {
     ItemRange centres, faces;
@@ -77,19 +64,13 @@ class StokesSolver {
   void forward_share(const StaggeredVector& f, const LevelShare& share);
   void inverse_share(StaggeredVector& u, RealArray& p, const LevelShare& share);
   void add_walls(const BaseFlow& base, StaggeredVector& u, ItemRange levels) const;
-  void solve_modes(std::size_t m0, std::size_t m1);
-  void solve_mean_mode();
 
   Grid grid_;
-  StokesCoefficients c_;
   int threads_;
   std::size_t modes_;
-  ModeSymbols sym_;
+  ModeSolver modes_solver_;  // all modes of the half spectrum
   PlaneFft fft_centre_, fft_yface_;
   SpectralArray su_, sv_, sw_, sp_;  // spectra [level][mode]
-  BatchedTridiagonal h_centre_;      // H_c for all modes, Ny rows
-  BatchedPentadiagonal a_face_;      // k2 H_f + D^T H_c D, Ny-1 rows
-  std::vector<double> h_diag_, inv_k2_;  // per mode: alpha + beta k2 + 2 beta/hy^2, 1/k2 (0 for the mean)
 };
 
 }  // namespace capsflow::fluid

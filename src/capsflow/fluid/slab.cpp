@@ -1,0 +1,76 @@
+#include "capsflow/fluid/slab.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "capsflow/core/error.hpp"
+#include "capsflow/core/mpi_session.hpp"
+
+namespace capsflow::fluid {
+
+Slab Slab::of(const Grid& grid, MPI_Comm comm) {
+  Slab s;
+  s.ranks = mpi_size(comm);
+  s.rank = mpi_rank(comm);
+  const std::size_t modes = static_cast<std::size_t>(grid.nx) * (grid.nz / 2 + 1);
+  if (grid.ny < s.ranks)
+    throw ConfigError("the fluid cannot be split into " + std::to_string(s.ranks) + " slabs of y-levels: the grid has " +
+                      std::to_string(grid.ny) + " (grid.ny); run on at most " + std::to_string(grid.ny) + " ranks");
+  if (modes < static_cast<std::size_t>(s.ranks))
+    throw ConfigError("the fluid's " + std::to_string(modes) + " x-z Fourier modes cannot be shared by " +
+                      std::to_string(s.ranks) + " ranks");
+  s.level_block = (grid.ny + s.ranks - 1) / s.ranks;
+  s.mode_block = (modes + s.ranks - 1) / s.ranks;
+  const ItemRange levels = s.levels_of(grid, s.rank);
+  const ItemRange own_modes = s.modes_of(modes, s.rank);
+  s.j0 = levels.begin;
+  s.nj = levels.end - levels.begin;
+  s.m0 = static_cast<std::size_t>(own_modes.begin);
+  s.nm = static_cast<std::size_t>(own_modes.end - own_modes.begin);
+  return s;
+}
+
+namespace {
+
+ItemRange block_of(long n, long block, int q) {
+  const long begin = std::min(n, q * block);
+  return {static_cast<int>(begin), static_cast<int>(std::min(n, begin + block))};
+}
+
+}  // namespace
+
+ItemRange Slab::levels_of(const Grid& g, int q) const { return block_of(g.ny, level_block, q); }
+
+ItemRange Slab::modes_of(std::size_t modes, int q) const {
+  return block_of(static_cast<long>(modes), static_cast<long>(mode_block), q);
+}
+
+StaggeredVector slab_vector(const Grid& g, const Slab& s) {
+  StaggeredVector v;
+  v.x.assign(s.size(g, Location::x_face), 0.0);
+  v.y.assign(s.size(g, Location::y_face), 0.0);
+  v.z.assign(s.size(g, Location::z_face), 0.0);
+  return v;
+}
+
+FlowField slab_flow(const Grid& g, const Slab& s) {
+  FlowField f;
+  f.u = slab_vector(g, s);
+  f.p.assign(s.size(g, Location::centre), 0.0);
+  return f;
+}
+
+void copy_slab_from_whole(const Grid& g, const Slab& s, Location l, const RealArray& whole, RealArray& part) {
+  const std::size_t first = g.plane() * static_cast<std::size_t>(s.j0);
+  part.resize(s.size(g, l));
+  std::copy(whole.begin() + static_cast<std::ptrdiff_t>(first),
+            whole.begin() + static_cast<std::ptrdiff_t>(first + part.size()), part.begin());
+}
+
+void copy_slab_to_whole(const Grid& g, const Slab& s, Location l, const RealArray& part, RealArray& whole) {
+  const std::size_t first = g.plane() * static_cast<std::size_t>(s.j0);
+  std::copy(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(s.size(g, l)),
+            whole.begin() + static_cast<std::ptrdiff_t>(first));
+}
+
+}  // namespace capsflow::fluid

@@ -1,0 +1,55 @@
+#pragma once
+// The fluid cut into slabs of whole y-levels, one slab per MPI rank (issue #16's design).
+//
+// In real space a rank holds the cell levels [j0, j0 + nj) of every field: the centres and the x-
+// and z-faces of those cells, and the y-faces j0 .. j0 + nj (the face below each of its cells and
+// the one above its top cell, which is the next rank's first face, or the top wall). So a slab's
+// field has the layout of a whole field (grid.hpp) with Ny replaced by nj, and nj + 1 y-face levels.
+// In spectral space, after the transpose, a rank holds the whole y-lines of the Fourier modes
+// [m0, m0 + nm) of the x-z half spectrum (mode = ix*(Nz/2+1) + kz), which is what the per-mode
+// solves need (mode_solver.hpp).
+//
+// The blocks are ceil(Ny/P) levels and ceil(modes/P) modes per rank, in rank order (FFTW-MPI's
+// default blocks); the last ranks can hold fewer, or none (18 levels on 7 ranks leaves rank 6
+// empty). Such a rank holds no levels but still joins every collective call.
+#include <mpi.h>
+
+#include <cstddef>
+
+#include "capsflow/core/thread_share.hpp"
+#include "capsflow/fluid/grid.hpp"
+
+namespace capsflow::fluid {
+
+struct Slab {
+  int ranks = 1, rank = 0;
+  int j0 = 0, nj = 0;          // cell levels of this rank
+  std::size_t m0 = 0, nm = 0;  // Fourier modes of this rank after the transpose
+  int level_block = 0;         // levels per rank (the last ranks may hold fewer)
+  std::size_t mode_block = 0;  // modes per rank (likewise)
+
+  // The slab of this rank of `comm`. Throws ConfigError, naming the sizes, when the grid cannot be
+  // split: fewer cell levels Ny than ranks, or fewer x-z modes than ranks. Collective.
+  static Slab of(const Grid& grid, MPI_Comm comm);
+
+  // Levels of a slab field at location l: nj, and nj + 1 for y-faces (none on an empty rank).
+  int levels(Location l) const { return l == Location::y_face && nj > 0 ? nj + 1 : nj; }
+  std::size_t size(const Grid& g, Location l) const { return g.plane() * static_cast<std::size_t>(levels(l)); }
+  // The cell levels and the modes of rank q (any rank of the communicator).
+  ItemRange levels_of(const Grid& g, int q) const;
+  ItemRange modes_of(std::size_t modes, int q) const;
+
+  // True when this rank's top y-face is the top wall (or it holds no levels).
+  bool holds_top_wall(const Grid& g) const { return j0 + nj == g.ny; }
+};
+
+// Fields of the slab, zero.
+StaggeredVector slab_vector(const Grid& g, const Slab& s);
+FlowField slab_flow(const Grid& g, const Slab& s);
+
+// The slab's levels of a whole field, and a whole field's levels from a slab (for tests, and for
+// gathering an output on one rank).
+void copy_slab_from_whole(const Grid& g, const Slab& s, Location l, const RealArray& whole, RealArray& part);
+void copy_slab_to_whole(const Grid& g, const Slab& s, Location l, const RealArray& part, RealArray& whole);
+
+}  // namespace capsflow::fluid
