@@ -11,6 +11,22 @@ function(capsflow_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# capsflow_mpi_test(<target> <test name> SOURCES ... LIBS ...): a GoogleTest binary with MPI's main
+# (mpi_main.cpp), run as `mpirun -np P` for P = 1..4 (2 cores here: --oversubscribe, one thread per
+# rank). As root, OpenMPI must be told that is allowed; in containers the shared-memory transport's
+# single-copy mechanism may be unavailable.
+function(capsflow_mpi_test target name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${target} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/mpi_main.cpp)
+  target_link_libraries(${target} PRIVATE ${T_LIBS} capsflow_options GTest::gtest)
+  foreach(ranks 1 2 3 4)
+    add_test(NAME ${name}.ranks_${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe $<TARGET_FILE:${target}>)
+    set_tests_properties(${name}.ranks_${ranks} PROPERTIES LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 300
+      ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+endfunction()
+
 capsflow_test(test_text LABEL unit SOURCES core/text_test.cpp LIBS capsflow_core)
 capsflow_test(test_thread_share LABEL unit SOURCES core/thread_share_test.cpp LIBS capsflow_core)
 capsflow_test(test_schema LABEL unit SOURCES config/schema_test.cpp LIBS capsflow_config)
@@ -32,6 +48,9 @@ capsflow_test(test_bifurcate_bisection LABEL unit SOURCES apps/bifurcate_bisecti
 capsflow_test(test_campaign LABEL unit SOURCES apps/campaign_test.cpp LIBS capsflow_app)
 capsflow_test(test_quality_watch LABEL unit SOURCES driver/quality_watch_test.cpp LIBS capsflow_driver)
 capsflow_test(test_image_watch LABEL unit SOURCES driver/image_watch_test.cpp LIBS capsflow_driver)
+capsflow_test(test_mpi_run LABEL integration SOURCES apps/mpi_run_test.cpp LIBS capsflow_io)
+add_dependencies(test_mpi_run capsflow)
+target_compile_definitions(test_mpi_run PRIVATE MPIEXEC="${MPIEXEC_EXECUTABLE}")
 capsflow_test(test_campaign_cli LABEL integration SOURCES apps/campaign_cli_test.cpp LIBS capsflow_app)
 add_dependencies(test_campaign_cli capsflow)
 
@@ -119,3 +138,6 @@ target_link_options(test_parallel_regions PRIVATE -rdynamic)
 capsflow_test(test_run_loop LABEL unit SOURCES driver/run_loop_test.cpp LIBS capsflow_driver)
 add_test(NAME tools.ib_order_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/ib_order_report_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.ib_order_report PROPERTIES LABELS unit)
+
+capsflow_mpi_test(test_slab_transfer sim.slab_transfer SOURCES sim/slab_transfer_test.cpp LIBS capsflow_sim)
+capsflow_mpi_test(test_slab_simulation sim.slab_simulation SOURCES sim/slab_simulation_test.cpp LIBS capsflow_sim)

@@ -262,7 +262,7 @@ int dispatch(int argc, const char* const* argv) {
 
 int main_cli(int argc, const char* const* argv) {
   try {
-    refuse_several_ranks();
+    if (ranks_from_launcher() > 1) return run_on_ranks(argc, argv, dispatch);
     return dispatch(argc, argv);
   } catch (const Error& e) {
     std::cerr << "capsflow: " << category_name(e.category()) << ": " << e.what() << '\n';

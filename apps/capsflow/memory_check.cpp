@@ -66,14 +66,15 @@ std::string format_bytes(double bytes) {
   return fmt::format("{:.3g} {}", bytes, units[u]);
 }
 
-void check_memory(const config::Config& cfg) {
-  const double need = memory_needed(cfg);
+void check_memory(const config::Config& cfg, double share) {
+  const double need = memory_needed(cfg) * share;
   const auto have = memory_available();
   if (!have || need <= *have) return;
   const auto& n = cfg.grid.cells;
-  throw ConfigError(fmt::format("grid.cells = [{}, {}, {}] needs at least {} of memory, more than the {} available here; "
-                                "use fewer cells (grid.cells) or a machine with more memory",
-                                n[0], n[1], n[2], format_bytes(need), format_bytes(*have)));
+  throw ConfigError(fmt::format("grid.cells = [{}, {}, {}] needs at least {} of memory{}, more than the {} available here; "
+                                "use fewer cells (grid.cells) or a machine with more memory{}",
+                                n[0], n[1], n[2], format_bytes(need), share < 1.0 ? " on this machine's MPI ranks" : "",
+                                format_bytes(*have), share < 1.0 ? ", or more machines" : ""));
 }
 
 }  // namespace capsflow::app

@@ -18,8 +18,9 @@ double memory_needed(const config::Config& cfg);
 std::optional<double> memory_available();
 
 // ConfigError naming grid.cells, the need and what is available, when the
-// case cannot fit.
-void check_memory(const config::Config& cfg);
+// case cannot fit. `share`: the part of the fluid this machine holds (its
+// MPI ranks over all ranks; 1 without MPI).
+void check_memory(const config::Config& cfg, double share = 1.0);
 
 // "1.5 GB", "22 TB".
 std::string format_bytes(double bytes);

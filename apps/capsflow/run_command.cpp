@@ -28,6 +28,7 @@
 #include "post_analysis.hpp"
 #include "signals.hpp"
 #include "commands.hpp"
+#include "launcher.hpp"
 #include "wait_policy.hpp"
 
 namespace fs = std::filesystem;
@@ -140,6 +141,24 @@ void write_capsule_summary(const io::RunDirectory& dir, const config::Config& cf
 // simulation's current state to its last step. `resumed`: continue the run directory's files
 // from the checkpoint the state came from. Returns 0, or the signal (signals.hpp) that stopped
 // it early after a checkpoint of the step it had reached; `last` follows the loop's record.
+// On MPI ranks: how the case is split (log.txt), and at the end what the communication cost.
+void log_ranks(io::RunLog& log, const sim::Simulation& s, int threads) {
+  const sim::SlabCoupling* slab = s.slab();
+  if (slab == nullptr) return;
+  const fluid::Slab& p = slab->slab();
+  log.write(fmt::format("MPI: {} ranks x {} OpenMP threads; the fluid in slabs of {} y-levels and {} x-z Fourier modes "
+                        "per rank (the last ranks fewer), every capsule on every rank (sim/slab_coupling.hpp)",
+                        p.ranks, threads, p.level_block, p.mode_block));
+}
+
+void log_communication(io::RunLog& log, const sim::Simulation& s, double wall_seconds) {
+  const sim::SlabCoupling* slab = s.slab();
+  if (slab == nullptr || wall_seconds <= 0) return;
+  log.write(fmt::format("MPI communication on rank 0: {:.3f} s of {:.3f} s ({:.1f} %: the fluid's all-to-alls and halo "
+                        "faces, the velocity's halos and the markers' reduction, waiting for the other ranks included)",
+                        slab->communication_seconds(), wall_seconds, 100.0 * slab->communication_seconds() / wall_seconds));
+}
+
 int run_capsules(const config::Config& cfg, const io::RunDirectory& dir, io::RunLog& log, sim::Simulation& s,
                  bool resumed, CapsuleRunResult& last) {
   const std::optional<driver::Continuation> from =
@@ -295,9 +314,14 @@ std::string show_config(const std::optional<fs::path>& file, const std::vector<s
 int run_case(const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   const config::Config cfg = config::build(load(opt.config, opt.overrides));  // config errors: before anything is created
-  if (!opt.dry_run) check_memory(cfg);  // (a dry run reports it in the plan)
+  if (!opt.dry_run) check_memory(cfg, machine_share());  // (a dry run reports it in the plan)
   const int threads = apply_threads(opt.threads);
   std::string branched;
+  if (run_communicator() != MPI_COMM_NULL && opt.from)
+    throw UnsupportedError("--from on MPI ranks: a branch of a run is not yet supported there; run it on one rank");
+  if (run_communicator() != MPI_COMM_NULL && cfg.capsules.empty())
+    throw UnsupportedError("a run without capsules on MPI ranks is not yet supported; run it on one rank");
+  if (run_communicator() != MPI_COMM_NULL) sim::SlabCoupling::check_supported(cfg, run_communicator());  // before the run directory
   std::unique_ptr<sim::Simulation> branch = opt.from ? branch_of(cfg, threads, *opt.from, branched) : nullptr;
   const fs::path out = opt.out ? *opt.out : io::default_run_path(opt.config ? opt.config->stem().string() : "default");
   if (opt.from) refuse_branch_into_itself(*opt.from, out);
@@ -332,7 +356,8 @@ int run_case(const RunOptions& opt) {
     } else {
       int stopped = 0;
       try {
-        if (!branch) branch = std::make_unique<sim::Simulation>(cfg, threads);
+        if (!branch) branch = std::make_unique<sim::Simulation>(cfg, threads, std::nullopt, run_communicator(), sim::RankRole::leader);
+        log_ranks(log, *branch, threads);
         const StopSignals stop_signals;  // Ctrl-C or kill: checkpoint and stop (during set-up: end at once)
         stopped = run_capsules(cfg, dir, log, *branch, false, last);
       } catch (const std::exception&) {
@@ -344,6 +369,7 @@ int run_case(const RunOptions& opt) {
         if (opt.plots) draw_run_plots(dir.path(), log);
         return code;
       }
+      log_communication(log, *branch, elapsed());
       log.write(fmt::format("finished: {} steps, t = {}, wall time {:.3f} s", last.steps, last.t, elapsed()));
       write_capsule_summary(dir, cfg, summary("finished", cfg, threads, elapsed(), last.steps, last.t), last.capsules);
       if (opt.plots) draw_run_plots(dir.path(), log);
@@ -373,6 +399,7 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
                                   ck.file.string(), dir.file("config.toml").string(), ck.checkpoint.fingerprint,
                                   cfg.resolved.continuation_fingerprint()));
   if (cfg.capsules.empty()) throw UnsupportedError("resuming a fluid-only run is not supported (it is one solve, or cheap to redo)");
+  if (run_communicator() != MPI_COMM_NULL) sim::SlabCoupling::check_supported(cfg, run_communicator());
   const double dt = ck.checkpoint.array("simulation").at(0);
   check_resumed_end(cfg.time.t_end, ck.checkpoint, dt);
   const int threads = apply_threads(threads_opt);
@@ -386,7 +413,8 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
     log.write("the run was started by an earlier capsflow; keys added since take their defaults: " + keys);
   }
   if (!overrides.empty()) io::write_file_atomic(dir.file("config.toml"), cfg.resolved.to_toml());
-  sim::Simulation s(cfg, threads, dt);
+  sim::Simulation s(cfg, threads, dt, run_communicator(), sim::RankRole::leader);
+  log_ranks(log, s, threads);
   s.restore_state(ck.checkpoint);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
   CapsuleRunResult last;
@@ -405,6 +433,7 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
     if (plots) draw_run_plots(dir.path(), log);
     return code;
   }
+  log_communication(log, s, elapsed());
   log.write(fmt::format("finished: {} steps, t = {}, wall time of this part {:.3f} s", s.steps(), s.time(), elapsed()));
   write_capsule_summary(dir, cfg, summary("finished", cfg, threads, elapsed(), s.steps(), s.time()), last.capsules);
   if (plots) draw_run_plots(dir.path(), log);

@@ -14,24 +14,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "shell.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
+using capsflow_tests::Result;
 
 Result capsflow(const std::string& args, const fs::path& cwd) {
-  const std::string cmd = "cd '" + cwd.string() + "' && " + std::string(CAPSFLOW_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+  return capsflow_tests::shell("cd '" + cwd.string() + "' && " + std::string(CAPSFLOW_EXE) + " " + args);
 }
 
 std::string read(const fs::path& p) {

@@ -15,30 +15,21 @@
 #include <fstream>
 #include <sstream>
 
+#include "shell.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
+using capsflow_tests::Result;
 
-Result capsflow_command(const std::string& cmd) {
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
+Result capsflow_command(const std::string& cmd) { return capsflow_tests::shell(cmd); }
 
-Result capsflow(const std::string& args) { return capsflow_command(std::string(CAPSFLOW_EXE) + " " + args + " 2>&1"); }
+Result capsflow(const std::string& args) { return capsflow_command(std::string(CAPSFLOW_EXE) + " " + args); }
 
 // The same with the OpenMP wait variables removed from the environment and `env` ("NAME=VALUE ...") added.
 Result capsflow_in(const std::string& env, const std::string& args) {
-  return capsflow_command("env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT " + env + " " + CAPSFLOW_EXE + " " + args + " 2>&1");
+  return capsflow_command("env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT " + env + " " + CAPSFLOW_EXE + " " + args);
 }
 
 class Cli : public ::testing::Test {
@@ -91,19 +82,6 @@ TEST_F(Cli, VersionHelpInfo) {
   EXPECT_EQ(i.code, 0);
   for (const char* lib : {"git", "fftw-3", "hdf5", "openmp", "threads", "mpi "}) EXPECT_OUTPUT_HAS(i, lib);
   EXPECT_NE(capsflow("").code, 0) << "no subcommand must not succeed silently";
-}
-
-// Under mpirun with several ranks every rank would run the whole case into the same directory:
-// refused before anything is written, with the reason (apps/capsflow/launcher.hpp). One rank runs.
-TEST_F(Cli, SeveralMpiRanksAreRefusedUntilCasesAreSplit) {
-  auto four = capsflow_in("OMPI_COMM_WORLD_SIZE=4", "run --dry-run --out " + (dir / "four").string());
-  EXPECT_EQ(four.code, 5) << four.output;
-  EXPECT_OUTPUT_HAS(four, "started on 4 MPI ranks");
-  EXPECT_FALSE(std::filesystem::exists(dir / "four"));
-  auto slurm = capsflow_in("PMI_SIZE=3", "info");
-  EXPECT_EQ(slurm.code, 5) << slurm.output;
-  auto one = capsflow_in("OMPI_COMM_WORLD_SIZE=1", "run --dry-run --out " + (dir / "one").string());
-  EXPECT_EQ(one.code, 0) << one.output;
 }
 
 // Spinning OpenMP threads halve the speed beside a busy core (apps/capsflow/wait_policy.hpp):

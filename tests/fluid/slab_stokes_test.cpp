@@ -71,9 +71,13 @@ std::string name(const Case& k) {
          std::to_string(mpi_size(MPI_COMM_WORLD)) + " rank(s)";
 }
 
-// Bitwise when every level of the x-z plane has the same 64-byte alignment (the same FFTW codelets
-// whatever the slab's first level); to round-off otherwise.
-double allowed(const Grid& g) { return g.plane() % 8 == 0 ? 0.0 : 1e-13; }
+// Bitwise when every level of every field starts 64-byte aligned (the same FFTW codelets whatever
+// the slab's first level): planes of a multiple of 8 points, half spectra of a multiple of 4 modes;
+// to round-off otherwise.
+double allowed(const Grid& g) {
+  const std::size_t modes = static_cast<std::size_t>(g.nx) * (g.nz / 2 + 1);
+  return g.plane() % 8 == 0 && modes % 4 == 0 ? 0.0 : 1e-13;
+}
 
 void expect_same_as_whole(const Case& k, const BaseFlow* base) {
   SCOPED_TRACE(name(k));
@@ -127,6 +131,7 @@ TEST(SlabStokes, RanksWithoutLevelsJoinAndTheRestAgree) {
 
 TEST(SlabStokes, OddPlanesAgreeToRoundOff) {
   expect_same_as_whole({10, 7, 9, {0.0, 1.0}, 1}, nullptr);
+  expect_same_as_whole({9, 10, 8, {0.0, 1.0}, 2}, nullptr);  // 45 modes a level: component blocks padded
 }
 
 TEST(SlabStokes, NavierStokesCoefficientsAndThreadsPerRank) {

@@ -45,6 +45,12 @@ ItemRange Slab::modes_of(std::size_t modes, int q) const {
   return block_of(static_cast<long>(modes), static_cast<long>(mode_block), q);
 }
 
+Grid slab_levels_grid(const Grid& g, const Slab& s) {
+  Grid local = g;  // hy stays Ly/Ny: not recomputed from a slab's length
+  local.ny = s.nj;
+  return local;
+}
+
 StaggeredVector slab_vector(const Grid& g, const Slab& s) {
   StaggeredVector v;
   v.x.assign(s.size(g, Location::x_face), 0.0);
@@ -71,6 +77,27 @@ void copy_slab_to_whole(const Grid& g, const Slab& s, Location l, const RealArra
   const std::size_t first = g.plane() * static_cast<std::size_t>(s.j0);
   std::copy(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(s.size(g, l)),
             whole.begin() + static_cast<std::ptrdiff_t>(first));
+}
+
+void gather_whole(const Grid& g, const Slab& s, MPI_Comm comm, Location l, const RealArray& part,
+                  std::vector<double>& whole, int root) {
+  // Counted in planes, so that a whole field beyond 2^31 values does not overflow MPI's int counts.
+  MPI_Datatype plane = MPI_DATATYPE_NULL;
+  mpi_check(MPI_Type_contiguous(static_cast<int>(g.plane()), MPI_DOUBLE, &plane), "MPI_Type_contiguous (plane)");
+  mpi_check(MPI_Type_commit(&plane), "MPI_Type_commit (plane)");
+  const int top_face = l == Location::y_face && s.nj > 0 && s.holds_top_wall(g) ? 1 : 0;
+  const int count = s.nj + top_face;
+  std::vector<int> counts(static_cast<std::size_t>(s.ranks)), offsets(static_cast<std::size_t>(s.ranks), 0);
+  mpi_check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm), "MPI_Gather (slab field)");
+  if (s.rank == root) {
+    for (int q = 1; q < s.ranks; ++q) offsets[q] = offsets[q - 1] + counts[q - 1];
+    whole.resize(g.size(l));
+  } else {
+    whole.clear();
+  }
+  const int rc = MPI_Gatherv(part.data(), count, plane, whole.data(), counts.data(), offsets.data(), plane, root, comm);
+  MPI_Type_free(&plane);
+  mpi_check(rc, "MPI_Gatherv (slab field)");
 }
 
 }  // namespace capsflow::fluid

@@ -15,6 +15,7 @@
 #include <mpi.h>
 
 #include <cstddef>
+#include <vector>
 
 #include "capsflow/core/thread_share.hpp"
 #include "capsflow/fluid/grid.hpp"
@@ -43,6 +44,11 @@ struct Slab {
   bool holds_top_wall(const Grid& g) const { return j0 + nj == g.ny; }
 };
 
+// The whole grid's sizes and spacings with Ny replaced by the slab's nj: for stencils run over a
+// slab's own levels with the whole grid's arithmetic (the divergence of a slab field, whose nj + 1
+// y-faces the slab holds). Its positions y() are not the slab's: use the whole grid for those.
+Grid slab_levels_grid(const Grid& g, const Slab& s);
+
 // Fields of the slab, zero.
 StaggeredVector slab_vector(const Grid& g, const Slab& s);
 FlowField slab_flow(const Grid& g, const Slab& s);
@@ -51,5 +57,11 @@ FlowField slab_flow(const Grid& g, const Slab& s);
 // gathering an output on one rank).
 void copy_slab_from_whole(const Grid& g, const Slab& s, Location l, const RealArray& whole, RealArray& part);
 void copy_slab_to_whole(const Grid& g, const Slab& s, Location l, const RealArray& part, RealArray& whole);
+
+// Rank `root` gets in `whole` (resized) the whole field of which the ranks pass their slab parts:
+// each rank's own levels, its cells', and for y-faces the top wall's with the rank whose cells reach
+// it. The other ranks' `whole` is emptied. Collective (MPI_Gatherv).
+void gather_whole(const Grid& g, const Slab& s, MPI_Comm comm, Location l, const RealArray& part,
+                  std::vector<double>& whole, int root = 0);
 
 }  // namespace capsflow::fluid

@@ -26,7 +26,8 @@ SlabStokesSolver::SlabStokesSolver(const Grid& grid, StokesCoefficients c, MPI_C
       modes_(static_cast<std::size_t>(grid.nx) * (grid.nz / 2 + 1)),
       modes_solver_(grid, c, slab_.m0, slab_.nm),
       fft_(grid.nx, grid.nz, slab_.nj, threads_, planning),
-      spectra_(4 * modes_ * slab_.nj),
+      component_stride_((modes_ * slab_.nj + 3) / 4 * 4),
+      spectra_(4 * component_stride_),
       lines_(slab_.nm * (4 * static_cast<std::size_t>(grid.ny) + 1)) {
   const std::size_t ny = grid.ny, nm = slab_.nm;
   line_offset_[0] = 0;
@@ -45,18 +46,23 @@ SlabStokesSolver::~SlabStokesSolver() {
     }
 }
 
-// Rows (component, level) of this rank's spectra, the stretch of rank q's modes in each: a vector
-// of equal blocks at the stride of a level, displaced to q's first mode. Null when empty.
+// Rows (component, level) of this rank's spectra, the stretch of rank q's modes in each: per
+// component a vector of equal blocks at the stride of a level, the components at their (64-byte
+// aligned) offsets, all displaced to q's first mode. Null when empty.
 MPI_Datatype SlabStokesSolver::levels_type(int components, int q) const {
   const ItemRange modes = slab_.modes_of(modes_, q);
   const int nm_q = modes.end - modes.begin;
   if (slab_.nj == 0 || nm_q == 0) return MPI_DATATYPE_NULL;
+  const auto complex_bytes = static_cast<MPI_Aint>(sizeof(Complex));
   MPI_Datatype rows = MPI_DATATYPE_NULL, placed = MPI_DATATYPE_NULL;
-  mpi_check(MPI_Type_vector(components * slab_.nj, 2 * nm_q, static_cast<int>(2 * modes_), MPI_DOUBLE, &rows),
-            "MPI_Type_vector (Stokes: levels)");
-  const int one = 1;
-  const MPI_Aint at = static_cast<MPI_Aint>(modes.begin) * static_cast<MPI_Aint>(sizeof(Complex));
-  mpi_check(MPI_Type_create_hindexed(1, &one, &at, rows, &placed), "MPI_Type_create_hindexed (Stokes: levels)");
+  mpi_check(MPI_Type_create_hvector(slab_.nj, 2 * nm_q, static_cast<MPI_Aint>(modes_) * complex_bytes, MPI_DOUBLE, &rows),
+            "MPI_Type_create_hvector (Stokes: levels)");
+  std::vector<int> one(components, 1);
+  std::vector<MPI_Aint> at(components);
+  for (int c = 0; c < components; ++c)
+    at[c] = (static_cast<MPI_Aint>(c) * static_cast<MPI_Aint>(component_stride_) + modes.begin) * complex_bytes;
+  mpi_check(MPI_Type_create_hindexed(components, one.data(), at.data(), rows, &placed),
+            "MPI_Type_create_hindexed (Stokes: levels)");
   MPI_Type_free(&rows);
   mpi_check(MPI_Type_commit(&placed), "MPI_Type_commit");
   return placed;
@@ -127,11 +133,12 @@ void SlabStokesSolver::all_to_all(const Exchange& e, const Complex* send, Comple
 }
 
 void SlabStokesSolver::solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls) {
-  const std::size_t M = modes_, nj = slab_.nj;
+  // Each component's block starts 64-byte aligned (component_stride_ a multiple of 4 complex
+  // numbers): the one-level plans were made for levels at offsets from an aligned array (fft.hpp).
   Complex* sx = spectra_.data();
-  Complex* sy = sx + nj * M;
-  Complex* sz = sy + nj * M;
-  Complex* sp = sz + nj * M;
+  Complex* sy = sx + component_stride_;
+  Complex* sz = sy + component_stride_;
+  Complex* sp = sz + component_stride_;
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
     const int t = omp_get_thread_num(), T = omp_get_num_threads();

@@ -2,9 +2,11 @@
 // The Stokes solve of stokes.hpp on a fluid cut into slabs of y-levels over MPI ranks (slab.hpp).
 //
 // The same discrete problem and the same per-mode arithmetic (mode_solver.hpp), so the result is
-// the threaded solver's, level by level, for any number of ranks (bitwise with Planning::estimate
-// when the x-z plane holds a multiple of 8 points; to round-off otherwise, where FFTW's codelets
-// depend on a level's alignment). One solve:
+// the threaded solver's, level by level, for any number of ranks: bitwise with Planning::estimate
+// when every level of every field starts 64-byte aligned, i.e. the x-z plane holds a multiple of 8
+// points and the half spectrum a multiple of 4 modes (nx (nz/2 + 1)), as in every grid of capsflow's
+// cases; otherwise FFTW may pick other codelets for a level whose alignment differs from the whole
+// grid's, and the results agree to round-off. One solve:
 //   1. each rank transforms its levels in x and z (f_x, f_y, f_z; one-level plans, fft.hpp);
 //   2. one all-to-all of the three spectra together: rank s sends rank r its levels' stretch of r's
 //      modes, so that r receives the whole y-lines of its modes as [level][mode] (the layout the
@@ -84,6 +86,7 @@ class SlabStokesSolver {
   std::size_t modes_;
   ModeSolver modes_solver_;  // this rank's modes
   PlaneFft fft_;             // this rank's levels (centres and y-faces alike)
+  std::size_t component_stride_;     // complex numbers from one component's spectra to the next (nj M, rounded up to 4)
   SpectralArray spectra_;            // this rank's levels' spectra: x, y, z, p, each [level][mode]
   SpectralArray lines_;              // this rank's modes' y-lines: u, v (Ny + 1 levels), w, p, each [level][local mode]
   std::size_t line_offset_[4];

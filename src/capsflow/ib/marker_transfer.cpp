@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <string>
 
+#include "capsflow/core/error.hpp"
 #include "capsflow/core/thread_share.hpp"
 #include "capsflow/ib/transfer.hpp"
 
@@ -37,6 +39,8 @@ void for_markers_of_thread(const std::vector<std::size_t>& offset, F f) {
 }  // namespace
 
 MarkerTransfer::MarkerTransfer(const std::array<Lattice, 3>& lattices, Kernel kernel) : lattices_(lattices), kernel_(kernel) {
+  for (int d = 0; d < 3; ++d) whole_[d] = {0, lattices_[d].y.n};
+  spread_window_ = whole_;
   for (int k = 0; k < 3; ++k) {
     AxisUse& u = axes_[k];
     for (int d = 0; d < 3; ++d) {
@@ -104,17 +108,22 @@ void MarkerTransfer::locate(const std::vector<const std::vector<Vec3>*>& sets, c
   if (any_outside) throw_for_outside(sets, names);
 }
 
-// Each thread owns whole y-levels of each field: it sets them (when asked) and adds every marker's
-// contribution that falls on them, in (capsule, marker) order.
+// Each thread owns whole y-levels of each field (of the rows its window holds that lie in the
+// lattice): it sets them (when asked) and adds every marker's contribution that falls on them, in
+// (capsule, marker) order.
 void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
                                   const std::array<double, 3>* set_to) const {
   const int ncap = static_cast<int>(forces.size());
   for (int d = 0; d < 3; ++d) {
     const Lattice& L = lattices_[d];
+    const LevelWindow& w = spread_window_[d];
     const double inv_volume = 1.0 / L.cell_volume();
-    const auto [j0, j1] = share_of_this_thread(L.y.n);
-    double* field = fields[d];
-    if (set_to != nullptr) std::fill(field + L.index(j0, 0, 0), field + L.index(j1, 0, 0), (*set_to)[d]);
+    const int lo = std::max(w.first, 0), hi = std::min(w.first + w.count, L.y.n);
+    const ItemRange own = share_of_this_thread(std::max(0, hi - lo));
+    const int j0 = lo + own.begin, j1 = lo + own.end;
+    double* field = fields[d];  // row r is lattice level w.first + r
+    if (set_to != nullptr && j0 < j1)
+      std::fill(field + L.index(j0 - w.first, 0, 0), field + L.index(j1 - w.first, 0, 0), (*set_to)[d]);
     for (int c = 0; c < ncap; ++c) {
       const std::vector<Vec3>& F = *forces[c];
       for (std::size_t i = 0; i < F.size(); ++i) {
@@ -129,7 +138,7 @@ void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& f
           for (int a = 0; a < sx.count; ++a) {
             const int ii = sx.node[a];
             const double fy = f * sy.w[b] * sx.w[a];
-            double* row = field + L.index(j, ii, 0);
+            double* row = field + L.index(j - w.first, ii, 0);
             for (int k = 0; k < sz.count; ++k) row[sz.node[k]] += fy * sz.w[k];
           }
         }
@@ -168,18 +177,56 @@ void MarkerTransfer::locate_and_spread(const std::vector<const std::vector<Vec3>
 }
 
 void MarkerTransfer::interpolate(const std::array<const double*, 3>& fields, const std::vector<std::vector<Vec3>*>& out) const {
-#pragma omp parallel
+  bool reached_out = false;
+#pragma omp parallel reduction(|| : reached_out)
+  reached_out = interpolate_markers(fields, whole_, nullptr, out);
+  (void)reached_out;  // the whole lattice holds every support (locate checked the walls)
+}
+
+void MarkerTransfer::interpolate(const std::array<const double*, 3>& fields, const std::array<LevelWindow, 3>& windows,
+                                 const std::vector<char>& mine, const std::vector<std::vector<Vec3>*>& out) const {
+  bool reached_out = false;
+#pragma omp parallel reduction(|| : reached_out)
+  reached_out = interpolate_markers(fields, windows, &mine, out);
+  if (!reached_out) return;
+  for (std::size_t m = 0; m < markers(); ++m) {
+    if (mine[m] == 0) continue;
+    for (int d = 0; d < 3; ++d) {
+      const LevelWindow s = y_support(m, d), w = windows[d];
+      if (s.first < w.first || s.first + s.count > w.first + w.count)
+        throw NumericalError("marker " + std::to_string(m) + ": its kernel reaches y-levels " + std::to_string(s.first) +
+                             ".." + std::to_string(s.first + s.count - 1) + " of lattice " + std::to_string(d) +
+                             ", outside the levels " + std::to_string(w.first) + ".." +
+                             std::to_string(w.first + w.count - 1) + " this rank holds (a halo too thin)");
+    }
+  }
+}
+
+// This thread's block of the markers (those of `mine`, when given); returns whether one of them
+// reaches outside the windows (it is then not interpolated).
+bool MarkerTransfer::interpolate_markers(const std::array<const double*, 3>& fields, const std::array<LevelWindow, 3>& windows,
+                                         const std::vector<char>* mine, const std::vector<std::vector<Vec3>*>& out) const {
+  bool reached_out = false;
   for_markers_of_thread(offset_, [&](std::size_t c, std::size_t i, std::size_t m) {
+    if (mine != nullptr && (*mine)[m] == 0) return;
+    for (int d = 0; d < 3; ++d) {
+      const Stencil1D& sy = weights(m, d, 1);
+      const LevelWindow& w = windows[d];
+      if (sy.count > 0 && (sy.node[0] < w.first || sy.node[sy.count - 1] >= w.first + w.count)) {
+        reached_out = true;
+        return;
+      }
+    }
     Vec3& U = (*out[c])[i];
     for (int d = 0; d < 3; ++d) {
       const Lattice& L = lattices_[d];
       const Stencil1D& sy = weights(m, d, 1);
       const Stencil1D& sx = weights(m, d, 0);
       const Stencil1D& sz = weights(m, d, 2);
-      const double* field = fields[d];
+      const double* field = fields[d];  // row r is lattice level windows[d].first + r
       double sum = 0;
       for (int b = 0; b < sy.count; ++b) {
-        const int j = sy.node[b];
+        const int j = sy.node[b] - windows[d].first;
         for (int a = 0; a < sx.count; ++a) {
           const double* row = field + L.index(j, sx.node[a], 0);
           double zsum = 0;
@@ -190,6 +237,7 @@ void MarkerTransfer::interpolate(const std::array<const double*, 3>& fields, con
       U[d] = sum;
     }
   });
+  return reached_out;
 }
 
 }  // namespace capsflow::ib

@@ -26,6 +26,15 @@
 
 namespace capsflow::ib {
 
+// The y-levels of a lattice that a field array holds: its row 0 is lattice level `first` (which may
+// lie below the lattice, e.g. -1 for a slab of y-faces that starts at the wall) and it has `count`
+// rows. The whole lattice is {0, L.y.n}. On MPI a rank's fields hold its slab's levels
+// (fluid/slab.hpp): spreading writes its own rows only, interpolation reads its own and a halo's.
+struct LevelWindow {
+  int first = 0;
+  int count = 0;
+};
+
 class MarkerTransfer {
  public:
   // `lattices[d]`: the lattice of velocity component d (x-, y-, z-faces).
@@ -54,6 +63,23 @@ class MarkerTransfer {
   // U_I[d] = sum_grid fields[d] D_h(x - X_I) h^3, written into out[c][i].
   void interpolate(const std::array<const double*, 3>& fields, const std::vector<std::vector<Vec3>*>& out) const;
 
+  // Fields that hold only some levels (MPI slabs). Spreading writes the rows of `windows[d]` that
+  // lie in lattice d, in every marker's (capsule, marker) order, so each point gets the sum it gets
+  // on the whole lattice, bitwise. Until called again, spread() and locate_and_spread() use them.
+  void restrict_spreading_to(const std::array<LevelWindow, 3>& windows) { spread_window_ = windows; }
+  // interpolate() at the markers m with mine[m] != 0 only (markers numbered over all capsules in
+  // order; the others are left as they are), from fields holding the rows of `windows`: the same
+  // sums, bitwise, for each marker whose support lies in the windows. Throws NumericalError naming
+  // the first marker of `mine` whose support does not.
+  void interpolate(const std::array<const double*, 3>& fields, const std::array<LevelWindow, 3>& windows,
+                   const std::vector<char>& mine, const std::vector<std::vector<Vec3>*>& out) const;
+  // The support of marker m along y on lattice d (after locate): [first, first + count) of its levels.
+  LevelWindow y_support(std::size_t m, int lattice) const {
+    const Stencil1D& s = weights(m, lattice, 1);
+    return {s.count > 0 ? s.node[0] : 0, s.count};
+  }
+  std::size_t markers() const { return offset_.empty() ? 0 : offset_.back(); }
+
  private:
   // Per axis, the distinct axes of the three lattices (faces or centres): 1 or 2.
   struct AxisUse {
@@ -67,6 +93,8 @@ class MarkerTransfer {
   void throw_for_outside(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names) const;
   void spread_share(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
                     const std::array<double, 3>* set_to) const;
+  bool interpolate_markers(const std::array<const double*, 3>& fields, const std::array<LevelWindow, 3>& windows,
+                           const std::vector<char>* mine, const std::vector<std::vector<Vec3>*>& out) const;
   const Stencil1D& weights(std::size_t marker, int lattice, int axis) const {
     return stencils_[(marker * 3 + axis) * 2 + axes_[axis].of_lattice[lattice]];
   }
@@ -74,6 +102,7 @@ class MarkerTransfer {
   std::array<Lattice, 3> lattices_;
   Kernel kernel_;
   std::array<AxisUse, 3> axes_;
+  std::array<LevelWindow, 3> whole_, spread_window_;  // the whole lattices; where spreading writes
   std::vector<std::size_t> offset_;   // capsule c's markers are [offset_[c], offset_[c+1])
   std::vector<Stencil1D> stencils_;   // per marker, axis and distinct axis (2 slots)
   std::vector<char> outside_;         // per marker: some support reaches through a wall

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <variant>
 
+#include "capsflow/fluid/slab_diagnostics.hpp"
 #include "capsflow/membrane/element_strain.hpp"
 #include "capsflow/sim/capsule_loop.hpp"
 #include "capsflow/sim/marker_phase.hpp"
@@ -31,7 +32,11 @@ double min_triangle_angle(const std::vector<mesh::Face>& faces, const std::vecto
 
 }  // namespace
 
-fluid::FluidDiagnostics Simulation::fluid_diagnostics() const { return fluid::diagnose(grid_, flow(), base_, t_); }
+fluid::FluidDiagnostics Simulation::fluid_diagnostics() const {
+  command(Command::diagnose);
+  if (slab_) return fluid::diagnose_slabs(grid_, slab_->slab(), slab_->communicator(), slab_->flow(), base_, t_);
+  return fluid::diagnose(grid_, flow(), base_, t_);
+}
 
 // One thread per capsule (sim/capsule_loop.hpp), each with its own jets. Each row depends on its
 // capsule alone, so the rows are the same for any thread count.

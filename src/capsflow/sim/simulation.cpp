@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/mpi_session.hpp"
 #include "capsflow/ib/transfer.hpp"
 #include "capsflow/ib/velocity_correction.hpp"
 #include "capsflow/membrane/element_strain.hpp"
@@ -76,17 +77,35 @@ StepEstimate stable_time_step(const config::Config& cfg) {
   return e;
 }
 
-Simulation::Simulation(const config::Config& cfg, int threads, std::optional<double> dt_override)
+Simulation::Simulation(const config::Config& cfg, int threads, std::optional<double> dt_override, MPI_Comm comm,
+                       RankRole role)
     : cfg_(cfg),
       grid_(make_grid(cfg)),
       base_(base_flow(cfg)),
-      f_(grid_),
-      mu_(grid_),
+      // On slabs the whole-grid fields are not made (sim/slab_coupling.hpp holds the slab's).
+      f_(comm == MPI_COMM_NULL ? fluid::StaggeredVector(grid_) : fluid::StaggeredVector()),
+      mu_(comm == MPI_COMM_NULL ? fluid::ViscosityField(grid_) : fluid::ViscosityField()),
       repulsion_(cfg.repulsion, cfg.smallest_spacing(), cfg.domain.size[0], cfg.domain.size[1], cfg.domain.size[2],
                  cfg.ib.half_width() * grid_.hy),
       volume_correction_(cfg.correction.volume),
       separation_(cfg.correction, cfg.smallest_spacing(), cfg.domain.size[0], cfg.domain.size[1], cfg.domain.size[2],
                   cfg.ib.half_width() * grid_.hy) {
+  if (comm != MPI_COMM_NULL) {  // first: it refuses what slabs do not support before anything is made
+    const bool lead = role == RankRole::leader && mpi_rank(comm) == 0 && mpi_size(comm) > 1;
+    if (lead) {
+      announce_simulation(comm, cfg, threads, dt_override);
+      try {
+        slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning_of(cfg));
+      } catch (...) {
+        agree(comm, false);  // the followers drop theirs (sim/followers.cpp)
+        throw;
+      }
+      if (!agree(comm, true)) throw Error(ErrorCategory::numerical, "a follower rank could not build its simulation");
+      leads_.on = true;
+    } else {
+      slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning_of(cfg));
+    }
+  }
   for (const auto& c : cfg.capsules) {
     capsules_.push_back(make_capsule(c, capsules_));
     marker_names_.push_back(fmt::format("capsule {} control point", capsules_.size() - 1));
@@ -124,7 +143,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
     else ns_->set_laminar();
     if (variable) ns_->enable_variable_viscosity(mu0, krylov);
-  } else {
+  } else if (!slab_) {
     if (variable)
       variable_stokes_ =
           std::make_unique<fluid::VariableViscositySolver>(grid_, 0.0, 1.0, mu0, krylov, threads, planning, base_);
@@ -156,6 +175,13 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   volume_correction_.reserve(capsules_);
 }
 
+Simulation::~Simulation() {
+  try {
+    if (leads_.on && mpi_active()) command(Command::end);
+  } catch (...) {  // (a destructor may be running during an exception)
+  }
+}
+
 void Simulation::track_markers() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     const auto& x = capsules_[c].x;
@@ -163,7 +189,10 @@ void Simulation::track_markers() {
   }
 }
 
-const fluid::FlowField& Simulation::flow() const { return ns_ ? ns_->flow() : stokes_flow_; }
+const fluid::FlowField& Simulation::flow() const {
+  if (slab_) return slab_->flow();
+  return ns_ ? ns_->flow() : stokes_flow_;
+}
 
 // Membrane forces of every capsule first: the repulsion needs all their limit surfaces. One
 // thread per capsule (sim/capsule_loop.hpp); the forces do not depend on the thread count (every
@@ -191,6 +220,10 @@ void Simulation::spread_forces() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     marker_sets_[c] = &capsules_[c].x;
     force_sets_[c] = &capsules_[c].F;
+  }
+  if (slab_) {
+    slab_->spread(*transfer_, marker_sets_, marker_names_, force_sets_, base_.drive_force());
+    return;
   }
   // f = the pressure gradient as a body force (0 in shear) + the membranes' force, set and spread
   // in one parallel region. y: the lattice starts at the first interior face; the wall levels of
@@ -248,6 +281,10 @@ void Simulation::build_viscosity() {
 }
 
 void Simulation::solve_fluid() {
+  if (slab_) {
+    slab_->solve(base_);
+    return;
+  }
   if (!indicator_) {
     if (ns_) ns_->step(f_);
     else stokes_->solve(f_, stokes_flow_, base_);
@@ -266,6 +303,10 @@ void Simulation::solve_fluid() {
 // U^n at the markers X^n located by spread_forces(), corrected as cfg.ib.velocity_correction asks.
 void Simulation::interpolate_velocities() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) velocity_sets_[c] = &capsules_[c].U;
+  if (slab_) {
+    slab_->interpolate(*transfer_, velocity_sets_);
+    return;
+  }
   marker_velocity_->interpolate(*transfer_, flow().u, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), marker_normals_,
                                 kink_viscosity_, velocity_sets_);
 }
@@ -305,6 +346,7 @@ void Simulation::sub_step(double h) {
 }
 
 void Simulation::step() {
+  command(Command::step);
   const double h = dt_ / substeps_;
   for (int j = 1; j < substeps_; ++j) {
     sub_step(h);
@@ -338,6 +380,7 @@ void Simulation::set_substeps(int m) {
 }
 
 bool Simulation::retry_finer(const io::Checkpoint& snapshot) {
+  command(Command::retry);  // the followers retry from their own copy of the snapshot (save_spare)
   if (cfg_.time.on_instability != config::InstabilityAction::substep) return false;
   const auto& rec = snapshot.array("step_recovery");
   int m = 2 * std::max(substeps_, static_cast<int>(rec.at(0)));
@@ -345,7 +388,7 @@ bool Simulation::retry_finer(const io::Checkpoint& snapshot) {
   // the next output): finer than last time, so that the retries from one state end.
   if (snapshot.step == retried_from_step_) m = std::max(m, 2 * retried_substeps_);
   if (m > cfg_.time.max_substeps) return false;
-  restore_state(snapshot);
+  restore_state_impl(snapshot);
   set_substeps(m);
   substep_window_left_ = substep_window_;
   retried_from_step_ = snapshot.step;

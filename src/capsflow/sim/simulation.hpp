@@ -33,6 +33,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "capsflow/analysis/taylor_deformation.hpp"
@@ -49,7 +50,9 @@
 #include "capsflow/sim/capsule.hpp"
 #include "capsflow/sim/indicator.hpp"
 #include "capsflow/sim/repulsion.hpp"
+#include "capsflow/sim/followers.hpp"
 #include "capsflow/sim/separation.hpp"
+#include "capsflow/sim/slab_coupling.hpp"
 #include "capsflow/sim/marker_velocity.hpp"
 #include "capsflow/sim/volume_correction.hpp"
 
@@ -102,7 +105,15 @@ class Simulation {
  public:
   // `dt`: the time step to use instead of the estimate (a resumed run keeps
   // the step of the run it continues, whatever t_end now is).
-  Simulation(const config::Config& cfg, int threads, std::optional<double> dt = std::nullopt);
+  // `comm`: run the fluid on MPI slabs of this communicator's ranks (sim/slab_coupling.hpp says
+  // what that supports yet); MPI_COMM_NULL, the default: the whole grid in this process. `role`:
+  // whether every rank makes every call (in_step) or rank 0 makes them and the others follow
+  // (leader, sim/followers.hpp; the followers build theirs in follow_rank_zero).
+  Simulation(const config::Config& cfg, int threads, std::optional<double> dt = std::nullopt,
+             MPI_Comm comm = MPI_COMM_NULL, RankRole role = RankRole::in_step);
+  ~Simulation();  // a leader ends its followers' Simulation
+  Simulation(Simulation&&) = default;  // the moved-from one no longer leads (Leading)
+  Simulation& operator=(Simulation&&) = delete;  // (would drop a leading Simulation without ending it)
 
   // Everything a run needs to continue bit for bit: time, step, control
   // points and their previous velocities, the fluid state (velocity,
@@ -150,6 +161,8 @@ class Simulation {
   const StepEstimate& estimate() const { return estimate_; }
   const std::vector<Capsule>& capsules() const { return capsules_; }
   const fluid::Grid& grid() const { return grid_; }
+  // The MPI slab coupling, or nullptr for a whole-grid run. flow() is then this rank's slab.
+  const SlabCoupling* slab() const { return slab_.get(); }
   // The base flow; with flow.drive = "flow_rate" its pressure gradient (drive) is the one of the
   // last step.
   const fluid::BaseFlow& base() const { return base_; }
@@ -195,6 +208,22 @@ class Simulation {
   std::optional<fluid::FlowRateControl> flow_rate_control_;  // flow.drive = "flow_rate"
   double held_flow_rate_ = 0;
   std::unique_ptr<fluid::StokesSolver> stokes_;
+  std::unique_ptr<SlabCoupling> slab_;  // instead of stokes_ and stokes_flow_ on MPI slabs
+  void refuse_on_slabs(const char* what) const;  // UnsupportedError for what slabs do not do yet
+  // Rank 0 of a led run: sends the followers the command of the call it makes (sim/followers.hpp).
+  void command(Command c) const {
+    if (leads_.on) send_command(slab_->communicator(), c);
+  }
+  // Whether this Simulation is rank 0 of a led run; a move hands it on.
+  struct Leading {
+    bool on = false;
+    Leading() = default;
+    Leading(Leading&& o) noexcept : on(std::exchange(o.on, false)) {}
+    Leading& operator=(Leading&&) = delete;
+  };
+  Leading leads_;
+  void save_state_impl(io::Checkpoint& c, const std::string& fingerprint, bool with_flow) const;
+  void restore_state_impl(const io::Checkpoint& c);
   std::unique_ptr<fluid::NavierStokes> ns_;
   fluid::StaggeredVector f_;
   fluid::FlowField stokes_flow_;

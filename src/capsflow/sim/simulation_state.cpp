@@ -10,6 +10,10 @@
 
 namespace capsflow::sim {
 
+void Simulation::refuse_on_slabs(const char* what) const {
+  if (slab_) throw UnsupportedError(std::string(what) + " are not yet supported on MPI slabs");
+}
+
 namespace {
 
 void unflatten(const std::vector<double>& a, std::vector<Vec3>& v, const std::string& name) {
@@ -42,9 +46,17 @@ void Simulation::restore_correction_records(const io::Checkpoint& c) {
 }
 
 io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
+  command(Command::save_checkpoint);
   io::Checkpoint c;
-  save_state_into(c, fingerprint);
+  save_state_impl(c, fingerprint, true);
   return c;
+}
+
+// On slabs the in-memory state for retries leaves the flow out: the Stokes flow is recomputed in
+// every step, and gathering the whole fields on rank 0 at every output would cost a whole grid there.
+void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerprint) const {
+  command(Command::save_spare);
+  save_state_impl(c, fingerprint, !slab_);
 }
 
 namespace {
@@ -67,7 +79,7 @@ void set_values(std::vector<double>& a, const Array& v) {
 
 // The arrays in a fixed order; a Checkpoint filled before by this run is refilled in place (its
 // names kept, its vectors reused): the in-memory snapshot of the run loop allocates nothing.
-void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerprint) const {
+void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerprint, bool with_flow) const {
   std::size_t next = 0;
   const auto slot = [&](const auto& name) -> std::vector<double>& {
     if (next == c.arrays.size()) c.arrays.emplace_back(name(), std::vector<double>{});
@@ -94,10 +106,22 @@ void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerpri
                                    static_cast<double>(retried_from_step_), static_cast<double>(retried_substeps_),
                                    static_cast<double>(retries_)});
   const fluid::FlowField& f = flow();
-  set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
-  set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
-  set_values(slot([] { return std::string("flow_u_z"); }), f.u.z);
-  set_values(slot([] { return std::string("flow_p"); }), f.p);
+  if (slab_ && !with_flow) {
+    for (const char* name : {"flow_u_x", "flow_u_y", "flow_u_z", "flow_p"}) slot([name] { return std::string(name); }).clear();
+  } else if (slab_) {  // the whole fields on rank 0, which writes the file; none on the others
+    using fluid::Location;
+    const fluid::Slab& s = slab_->slab();
+    const MPI_Comm comm = slab_->communicator();
+    fluid::gather_whole(grid_, s, comm, Location::x_face, f.u.x, slot([] { return std::string("flow_u_x"); }));
+    fluid::gather_whole(grid_, s, comm, Location::y_face, f.u.y, slot([] { return std::string("flow_u_y"); }));
+    fluid::gather_whole(grid_, s, comm, Location::z_face, f.u.z, slot([] { return std::string("flow_u_z"); }));
+    fluid::gather_whole(grid_, s, comm, Location::centre, f.p, slot([] { return std::string("flow_p"); }));
+  } else {
+    set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
+    set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
+    set_values(slot([] { return std::string("flow_u_z"); }), f.u.z);
+    set_values(slot([] { return std::string("flow_p"); }), f.p);
+  }
   if (flow_rate_control_)  // the pressure gradient that holds the flow rate is state
     set_values(slot([] { return std::string("flow_rate_drive"); }), std::array<double, 1>{base_.drive});
   if (ns_) {
@@ -113,6 +137,20 @@ void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerpri
 }
 
 void Simulation::restore_state(const io::Checkpoint& c) {
+  if (leads_.on) {  // the followers get the state without the flow, which every step recomputes
+    command(Command::restore);
+    io::Checkpoint light;
+    light.fingerprint = c.fingerprint;
+    light.step = c.step;
+    light.t = c.t;
+    for (const auto& [name, a] : c.arrays)
+      light.arrays.emplace_back(name, name.rfind("flow_", 0) == 0 ? std::vector<double>{} : a);
+    broadcast(slab_->communicator(), light);
+  }
+  restore_state_impl(c);
+}
+
+void Simulation::restore_state_impl(const io::Checkpoint& c) {
   const auto& sim = c.array("simulation");
   if (sim.size() != 4 || sim[0] != dt_)
     throw IoError(fmt::format("checkpoint time step {} differs from this run's {}", sim.empty() ? 0.0 : sim[0], dt_));
@@ -130,11 +168,15 @@ void Simulation::restore_state(const io::Checkpoint& c) {
   }
   restore_correction_records(c);
   restore_step_recovery(c);
-  fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
-  fill(f.u.x, c.array("flow_u_x"), "flow_u_x");
-  fill(f.u.y, c.array("flow_u_y"), "flow_u_y");
-  fill(f.u.z, c.array("flow_u_z"), "flow_u_z");
-  fill(f.p, c.array("flow_p"), "flow_p");
+  if (slab_) {
+    slab_->restore_flow(c.array("flow_u_x"), c.array("flow_u_y"), c.array("flow_u_z"), c.array("flow_p"));
+  } else {
+    fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
+    fill(f.u.x, c.array("flow_u_x"), "flow_u_x");
+    fill(f.u.y, c.array("flow_u_y"), "flow_u_y");
+    fill(f.u.z, c.array("flow_u_z"), "flow_u_z");
+    fill(f.p, c.array("flow_p"), "flow_p");
+  }
   if (flow_rate_control_)
     for (const auto& [name, a] : c.arrays)
       if (name == "flow_rate_drive" && a.size() == 1) base_.drive = a[0];
@@ -166,6 +208,7 @@ long capsules_in(const io::Checkpoint& c) {
 }  // namespace
 
 void Simulation::start_from(const io::Checkpoint& c, const std::string& source) {
+  refuse_on_slabs("branches of a run (capsflow run --from)");
   const auto refuse = [&](const std::string& why) {
     throw ConfigError(fmt::format("--from {}: {}", source, why));
   };

@@ -1,0 +1,93 @@
+// `mpirun -np P capsflow run` and `resume` as a user meets them (issue #16): the run directory of P
+// ranks is the one run of one process, bitwise (capsules.csv, fluid.csv, the checkpoint), a run of
+// one process resumes on P ranks as if never stopped, and what ranks do not do yet is refused before
+// any run directory exists, with the key. Catches: a rank that writes files, followers that go out
+// of step with rank 0 (a hang: the test's timeout), a checkpoint of slab parts, and runs that
+// silently ignore their ranks.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "shell.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using capsflow_tests::Result;
+using capsflow_tests::shell;
+
+// OpenMPI as root in a container, one thread per rank, a time limit against a hang.
+Result on_ranks(int ranks, const std::string& args) {
+  return shell("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none "
+               "OMP_NUM_THREADS=1 timeout 240 " MPIEXEC " -np " + std::to_string(ranks) + " --oversubscribe " CAPSFLOW_EXE " " +
+               args);
+}
+
+Result alone(const std::string& args) { return shell("env OMP_NUM_THREADS=1 " CAPSFLOW_EXE " " + args); }
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The built-in case, small, with FFT plans that are the same in every process.
+const std::string kCase =
+    "--no-plots --set domain.size=[8.0,8.0,8.0] --set grid.cells=[24,24,24] --set capsule[0].level=2 "
+    "--set solver.fft_planning=\\\"estimate\\\" --set checkpoint.every=24 ";
+
+class MpiRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("capsflow_mpi_" + std::to_string(getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path dir;
+};
+
+}  // namespace
+
+TEST_F(MpiRun, ThreeRanksWriteTheRunOfOneProcessBitwise) {
+  const Result one = alone("run --out " + (dir / "one").string() + " " + kCase + "--set time.t_end=1.0");
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Result three = on_ranks(3, "run --out " + (dir / "three").string() + " " + kCase + "--set time.t_end=1.0");
+  ASSERT_EQ(three.code, 0) << three.output;
+  for (const char* f : {"capsules.csv", "fluid.csv", "checkpoint/step_000000048.h5"})
+    EXPECT_EQ(read(dir / "one" / f), read(dir / "three" / f)) << f << " differs";
+  const std::string log = read(dir / "three" / "log.txt");
+  EXPECT_NE(log.find("MPI: 3 ranks x 1 OpenMP threads"), std::string::npos) << log;
+  EXPECT_NE(log.find("MPI communication on rank 0"), std::string::npos) << log;
+}
+
+TEST_F(MpiRun, ARunOfOneProcessResumesOnTwoRanksAsIfNeverStopped) {
+  const Result straight = alone("run --out " + (dir / "straight").string() + " " + kCase + "--set time.t_end=1.0");
+  ASSERT_EQ(straight.code, 0) << straight.output;
+  const Result half = alone("run --out " + (dir / "parts").string() + " " + kCase + "--set time.t_end=0.5");
+  ASSERT_EQ(half.code, 0) << half.output;
+  const Result rest = on_ranks(2, "resume " + (dir / "parts").string() + " --no-plots --set time.t_end=1.0");
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  EXPECT_EQ(read(dir / "straight" / "capsules.csv"), read(dir / "parts" / "capsules.csv"));
+  EXPECT_EQ(read(dir / "straight" / "fluid.csv"), read(dir / "parts" / "fluid.csv"));
+}
+
+TEST_F(MpiRun, WhatRanksDoNotDoYetIsRefusedBeforeARunDirectoryExists) {
+  const Result re = on_ranks(2, "run --out " + (dir / "ns").string() + " " + kCase + "--set flow.Re=0.001");
+  EXPECT_EQ(re.code, 5) << re.output;
+  EXPECT_NE(re.output.find("flow.Re"), std::string::npos) << re.output;
+  EXPECT_FALSE(fs::exists(dir / "ns"));
+  const Result info = on_ranks(2, "info");
+  EXPECT_EQ(info.code, 5) << info.output;
+  EXPECT_NE(info.output.find("only run and resume are split over ranks"), std::string::npos) << info.output;
+  // One rank under mpirun is a run of one process.
+  const Result single = on_ranks(1, "info");
+  EXPECT_EQ(single.code, 0) << single.output;
+}

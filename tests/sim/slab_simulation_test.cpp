@@ -1,0 +1,126 @@
+// The coupled step with the fluid on MPI slabs (sim/slab_coupling.hpp) against the whole-grid
+// step, on 1-4 ranks: the capsules' control points bitwise the same after every step, for one
+// capsule in shear and in Poiseuille flow and for a pair that meets across slab boundaries; the
+// row of fluid.csv bitwise; checkpoints that are the whole grid's and resume on any number of
+// ranks; what slabs do not support yet refused with the key. Run by ctest as `mpirun -np P`.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "capsflow/config/loader.hpp"
+#include "capsflow/core/error.hpp"
+#include "capsflow/core/mpi_session.hpp"
+#include "capsflow/fluid/diagnostics.hpp"
+#include "capsflow/sim/simulation.hpp"
+#include "small_cases.hpp"
+
+using namespace capsflow;
+
+namespace {
+
+config::Config small(std::vector<std::string> o) {
+  o.push_back("solver.fft_planning=\"estimate\"");  // the same plans in every process
+  return test_cases::small_builtin(o);
+}
+
+void expect_same_steps(const config::Config& cfg, int steps, int threads) {
+  sim::Simulation whole(cfg, threads);
+  sim::Simulation slabs(cfg, threads, std::nullopt, MPI_COMM_WORLD);
+  ASSERT_NE(slabs.slab(), nullptr);
+  for (int n = 1; n <= steps; ++n) {
+    whole.step();
+    slabs.step();
+    for (std::size_t c = 0; c < whole.capsules().size(); ++c) {
+      const auto& a = whole.capsules()[c];
+      const auto& b = slabs.capsules()[c];
+      ASSERT_EQ(a.x.size(), b.x.size());
+      for (std::size_t i = 0; i < a.x.size(); ++i)
+        for (int d = 0; d < 3; ++d)
+          ASSERT_EQ(a.x[i][d], b.x[i][d]) << "step " << n << ", capsule " << c << ", control point " << i << ", axis " << d
+                                          << ", " << mpi_size(MPI_COMM_WORLD) << " rank(s)";
+    }
+  }
+  EXPECT_EQ(slabs.time(), whole.time());
+  // fluid.csv's row: bitwise (per-level sums gathered and added in level order).
+  const fluid::FluidDiagnostics a = whole.fluid_diagnostics(), b = slabs.fluid_diagnostics();
+  EXPECT_EQ(fluid::fluid_csv_row(a), fluid::fluid_csv_row(b));
+  EXPECT_EQ(a.kinetic_energy, b.kinetic_energy);
+  EXPECT_EQ(a.max_divergence, b.max_divergence);
+}
+
+void expect_same_positions(const sim::Simulation& a, const sim::Simulation& b, const std::string& when) {
+  for (std::size_t c = 0; c < a.capsules().size(); ++c)
+    for (std::size_t i = 0; i < a.capsules()[c].x.size(); ++i)
+      for (int d = 0; d < 3; ++d)
+        ASSERT_EQ(a.capsules()[c].x[i][d], b.capsules()[c].x[i][d]) << when << ", capsule " << c << ", control point " << i;
+}
+
+}  // namespace
+
+TEST(SlabSimulation, OneCapsuleInShearMovesAsOnTheWholeGrid) {
+  expect_same_steps(small({}), 6, 1);
+}
+
+TEST(SlabSimulation, PoiseuilleAndTwoThreadsPerRank) {
+  expect_same_steps(small({"flow.base=\"poiseuille\"", "capsule[0].center=[0.0, 1.3, 0.0]"}), 4, 2);
+}
+
+TEST(SlabSimulation, APairAcrossSlabBoundaries) {
+  // Two spheres sheared past each other at y = -+0.6: each spans several slabs on 3-4 ranks.
+  const config::Config pair = config::build(config::load_string(
+      "[[capsule]]\n[[capsule]]\n", "a pair",
+      {"domain.size=[8.0, 8.0, 8.0]", "grid.cells=[24, 24, 24]", "time.t_end=1.0", "solver.fft_planning=\"estimate\"",
+       "capsule[0].level=2", "capsule[1].level=2", "capsule[0].center=[-1.5, 0.6, 0.0]",
+       "capsule[1].center=[1.5, -0.6, 0.0]"}));
+  expect_same_steps(pair, 4, 1);
+}
+
+// A checkpoint of the whole-grid run resumes on P ranks and one written on P ranks (on rank 0, the
+// whole fields gathered) resumes on the whole grid: the same file either way.
+TEST(SlabSimulation, CheckpointsAreTheWholeGridsAndResumeOnAnyNumberOfRanks) {
+  const config::Config cfg = small({});
+  sim::Simulation whole(cfg, 1);
+  sim::Simulation slabs(cfg, 1, std::nullopt, MPI_COMM_WORLD);
+  for (int n = 0; n < 3; ++n) whole.step(), slabs.step();
+  const io::Checkpoint from_whole = whole.save_state("fingerprint");
+  const io::Checkpoint from_slabs = slabs.save_state("fingerprint");  // collective
+  const bool root = mpi_rank(MPI_COMM_WORLD) == 0;
+  ASSERT_EQ(from_whole.arrays.size(), from_slabs.arrays.size());
+  for (std::size_t a = 0; a < from_whole.arrays.size(); ++a) {
+    EXPECT_EQ(from_whole.arrays[a].first, from_slabs.arrays[a].first);
+    const bool flow = from_whole.arrays[a].first.rfind("flow_", 0) == 0;
+    if (root || !flow) EXPECT_EQ(from_whole.arrays[a].second, from_slabs.arrays[a].second) << from_whole.arrays[a].first;
+    else EXPECT_TRUE(from_slabs.arrays[a].second.empty()) << from_slabs.arrays[a].first << " on rank > 0";
+  }
+  // 1 -> P: a fresh slab run from the whole run's checkpoint, three more steps beside the whole run.
+  sim::Simulation resumed(cfg, 1, std::nullopt, MPI_COMM_WORLD);
+  resumed.restore_state(from_whole);
+  EXPECT_EQ(fluid::fluid_csv_row(resumed.fluid_diagnostics()), fluid::fluid_csv_row(whole.fluid_diagnostics()));
+  for (int n = 0; n < 3; ++n) whole.step(), resumed.step();
+  expect_same_positions(whole, resumed, "resumed on slabs");
+  // P -> 1: rank 0's file resumes on the whole grid.
+  if (root) {
+    sim::Simulation back(cfg, 1);
+    back.restore_state(from_slabs);
+    for (int n = 0; n < 3; ++n) back.step();
+    expect_same_positions(whole, back, "resumed on the whole grid");
+  }
+}
+
+TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
+  auto refused = [](const std::vector<std::string>& o, const std::string& key) {
+    try {
+      sim::Simulation s(small(o), 1, std::nullopt, MPI_COMM_WORLD);
+      ADD_FAILURE() << key << " was accepted on slabs";
+    } catch (const UnsupportedError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  refused({"flow.Re=0.001"}, "flow.Re");
+  refused({"capsule[0].viscosity_ratio=5.0"}, "capsule[0].viscosity_ratio");
+  refused({"ib.velocity_correction=\"smoothing\""}, "ib.velocity_correction");
+  refused({"output.fields_every=10"}, "output.fields_every");
+  sim::Simulation s(small({}), 1, std::nullopt, MPI_COMM_WORLD);
+  EXPECT_THROW(s.start_from(s.save_state("x"), "another run"), UnsupportedError);
+}
