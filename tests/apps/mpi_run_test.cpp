@@ -68,6 +68,19 @@ TEST_F(MpiRun, ThreeRanksWriteTheRunOfOneProcessBitwise) {
   EXPECT_NE(log.find("MPI communication on rank 0"), std::string::npos) << log;
 }
 
+// The shipped small suspension (6 red cells, Navier-Stokes at Re = 0.001, repulsion, separation,
+// volume correction) on 2 ranks.
+TEST_F(MpiRun, TheSmallSuspensionOnTwoRanksIsTheRunOfOneProcess) {
+  const std::string args = std::string(CAPSFLOW_SOURCE_DIR) + "/examples/suspension_small.toml --no-plots " +
+                           "--set solver.fft_planning=\\\"estimate\\\" --set time.t_end=2.0 --out ";
+  const Result one = alone("run " + args + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Result two = on_ranks(2, "run " + args + (dir / "two").string());
+  ASSERT_EQ(two.code, 0) << two.output;
+  for (const char* f : {"capsules.csv", "fluid.csv", "contacts.csv"})
+    EXPECT_EQ(read(dir / "one" / f), read(dir / "two" / f)) << f << " differs";
+}
+
 TEST_F(MpiRun, ARunOfOneProcessResumesOnTwoRanksAsIfNeverStopped) {
   const Result straight = alone("run --out " + (dir / "straight").string() + " " + kCase + "--set time.t_end=1.0");
   ASSERT_EQ(straight.code, 0) << straight.output;
@@ -80,10 +93,14 @@ TEST_F(MpiRun, ARunOfOneProcessResumesOnTwoRanksAsIfNeverStopped) {
 }
 
 TEST_F(MpiRun, WhatRanksDoNotDoYetIsRefusedBeforeARunDirectoryExists) {
-  const Result re = on_ranks(2, "run --out " + (dir / "ns").string() + " " + kCase + "--set flow.Re=0.001");
-  EXPECT_EQ(re.code, 5) << re.output;
-  EXPECT_NE(re.output.find("flow.Re"), std::string::npos) << re.output;
-  EXPECT_FALSE(fs::exists(dir / "ns"));
+  const Result lambda = on_ranks(2, "run --out " + (dir / "lambda").string() + " " + kCase + "--set capsule[0].viscosity_ratio=5.0");
+  EXPECT_EQ(lambda.code, 5) << lambda.output;
+  EXPECT_NE(lambda.output.find("capsule[0].viscosity_ratio"), std::string::npos) << lambda.output;
+  EXPECT_FALSE(fs::exists(dir / "lambda"));
+  const Result thin = on_ranks(9, "run --out " + (dir / "thin").string() + " " + kCase + "--set grid.cells=[24,8,24]");
+  EXPECT_EQ(thin.code, 2) << thin.output;
+  EXPECT_NE(thin.output.find("cannot be split into 9 slabs"), std::string::npos) << thin.output;
+  EXPECT_FALSE(fs::exists(dir / "thin"));
   const Result info = on_ranks(2, "info");
   EXPECT_EQ(info.code, 5) << info.output;
   EXPECT_NE(info.output.find("only run and resume are split over ranks"), std::string::npos) << info.output;

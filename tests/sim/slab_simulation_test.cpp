@@ -62,6 +62,11 @@ TEST(SlabSimulation, OneCapsuleInShearMovesAsOnTheWholeGrid) {
   expect_same_steps(small({}), 6, 1);
 }
 
+TEST(SlabSimulation, NavierStokesAtThePapersReynoldsNumber) {
+  expect_same_steps(small({"flow.Re=0.001"}), 5, 1);                                   // backward Euler
+  expect_same_steps(small({"flow.Re=1.0", "flow.initial=\"rest\""}), 4, 2);           // Crank-Nicolson, impulsive start
+}
+
 TEST(SlabSimulation, PoiseuilleAndTwoThreadsPerRank) {
   expect_same_steps(small({"flow.base=\"poiseuille\"", "capsule[0].center=[0.0, 1.3, 0.0]"}), 4, 2);
 }
@@ -79,7 +84,9 @@ TEST(SlabSimulation, APairAcrossSlabBoundaries) {
 // A checkpoint of the whole-grid run resumes on P ranks and one written on P ranks (on rank 0, the
 // whole fields gathered) resumes on the whole grid: the same file either way.
 TEST(SlabSimulation, CheckpointsAreTheWholeGridsAndResumeOnAnyNumberOfRanks) {
-  const config::Config cfg = small({});
+  for (const char* re : {"flow.Re=0.0", "flow.Re=0.001"}) {
+  SCOPED_TRACE(re);
+  const config::Config cfg = small({re});
   sim::Simulation whole(cfg, 1);
   sim::Simulation slabs(cfg, 1, std::nullopt, MPI_COMM_WORLD);
   for (int n = 0; n < 3; ++n) whole.step(), slabs.step();
@@ -89,7 +96,7 @@ TEST(SlabSimulation, CheckpointsAreTheWholeGridsAndResumeOnAnyNumberOfRanks) {
   ASSERT_EQ(from_whole.arrays.size(), from_slabs.arrays.size());
   for (std::size_t a = 0; a < from_whole.arrays.size(); ++a) {
     EXPECT_EQ(from_whole.arrays[a].first, from_slabs.arrays[a].first);
-    const bool flow = from_whole.arrays[a].first.rfind("flow_", 0) == 0;
+    const bool flow = sim::SlabCoupling::field_location(from_whole.arrays[a].first).has_value();
     if (root || !flow) EXPECT_EQ(from_whole.arrays[a].second, from_slabs.arrays[a].second) << from_whole.arrays[a].first;
     else EXPECT_TRUE(from_slabs.arrays[a].second.empty()) << from_slabs.arrays[a].first << " on rank > 0";
   }
@@ -106,6 +113,7 @@ TEST(SlabSimulation, CheckpointsAreTheWholeGridsAndResumeOnAnyNumberOfRanks) {
     for (int n = 0; n < 3; ++n) back.step();
     expect_same_positions(whole, back, "resumed on the whole grid");
   }
+  }
 }
 
 TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
@@ -117,7 +125,6 @@ TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
-  refused({"flow.Re=0.001"}, "flow.Re");
   refused({"capsule[0].viscosity_ratio=5.0"}, "capsule[0].viscosity_ratio");
   refused({"ib.velocity_correction=\"smoothing\""}, "ib.velocity_correction");
   refused({"output.fields_every=10"}, "output.fields_every");

@@ -3,20 +3,17 @@
 #include <algorithm>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/fluid/momentum_rhs.hpp"
 #include "capsflow/fluid/operators.hpp"
 #include "capsflow/fluid/row_loop.hpp"
 
 namespace capsflow::fluid {
-namespace {
-
 StokesCoefficients implicit_part(double re, double dt, double beta) {
   if (!(re > 0)) throw ConfigError("Navier-Stokes solver needs Re > 0 (use the Stokes solver for Re = 0)");
   if (!(dt > 0)) throw ConfigError("Navier-Stokes solver needs a positive time step");
   if (beta != 0.5 && beta != 1.0) throw ConfigError("Navier-Stokes implicitness must be 1/2 (Crank-Nicolson) or 1 (backward Euler)");
   return {re / dt, beta};
 }
-
-}  // namespace
 
 double viscous_implicitness(ViscousScheme scheme, double re, double dt, double h) {
   switch (scheme) {
@@ -66,29 +63,30 @@ using detail::periodic_row;
 // written over N^{n-1} (each point reads its N^{n-1} before writing its rhs): one stream less.
 // Same stencils as operators.hpp (advection, laplacian), written with row pointers; fusing them
 // reads u once instead of three times.
-void NavierStokes::build_rhs(const StaggeredVector& f) {
-  const Grid& g = grid_;
+void momentum_rhs(const Grid& g, const MomentumRhs& m) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
   const double ihx2 = ihx * ihx, ihy2 = ihy * ihy, ihz2 = ihz * ihz;
-  const double a = re_ / dt_, re = re_, explicit_part = 1.0 - beta_;
-  // AB2 weights; the first step has no N^{n-1} and uses N^n alone (adv_prev_ is finite: zeros).
-  const double c1 = has_prev_ ? 1.5 : 1.0, c0 = has_prev_ ? 0.5 : 0.0;
-  const double ubw = base_.u_bottom(g.ly), utw = base_.u_top(g.ly);
-  const double *U = flow_.u.x.data(), *V = flow_.u.y.data(), *W = flow_.u.z.data();
-  auto row = [&](const double* base, int j, int i) { return base + g.index(j, i, 0); };
+  const double a = m.re / m.dt, re = m.re, explicit_part = 1.0 - m.implicitness;
+  // AB2 weights; the first step has no N^{n-1} and uses N^n alone (the N^{n-1} arrays are finite: zeros).
+  const double c1 = m.has_previous ? 1.5 : 1.0, c0 = m.has_previous ? 0.5 : 0.0;
+  const BaseFlow& flow_base = m.base;
+  const double ubw = flow_base.u_bottom(g.ly), utw = flow_base.u_top(g.ly);
+  const double *U = m.velocity[0], *V = m.velocity[1], *W = m.velocity[2];
+  const int vfirst = m.velocity_first, ofirst = m.out_first;
+  auto row = [&](const double* base, int j, int i) { return base + g.index(j - vfirst, i, 0); };
   auto combine = [&](double u_pert, double lap, double n, double np, double force) __attribute__((always_inline)) {
     return a * u_pert + explicit_part * lap - re * (c1 * n - c0 * np) + force;
   };
   const bool threads = g.plane() * static_cast<std::size_t>(ny) >= 32768;
-#pragma omp parallel for schedule(static) num_threads(stokes_.threads()) if (threads)
-  for (int j = 0; j <= ny; ++j) {
+#pragma omp parallel for schedule(static) num_threads(m.threads) if (threads)
+  for (int j = m.first_level; j <= m.last_level; ++j) {
     const bool bot = j == 0, top = j + 1 >= ny;  // for centre levels: touching a wall
     // Branch-free wall handling (so the rows vectorise): nb, nt are 0 next to a wall, 1 elsewhere.
     const double nb = bot ? 0.0 : 1.0, nt = top ? 0.0 : 1.0;
     for (int i = 0; i < nx; ++i) {
       const int ip = i + 1 == nx ? 0 : i + 1, im = i == 0 ? nx - 1 : i - 1;
-      const std::size_t o = g.index(j, i, 0);
+      const std::size_t o = g.index(j - ofirst, i, 0);
       if (j < ny) {
         // x-momentum at x-faces, z-momentum at z-faces (centre levels j).
         const double *Uc = row(U, j, i), *Uip = row(U, j, ip), *Uim = row(U, j, im);
@@ -97,11 +95,11 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
         const double *Wc = row(W, j, i), *Wim = row(W, j, im), *Wip = row(W, j, ip);
         const double *Wjm = bot ? Wc : row(W, j - 1, i), *Wjp = top ? Wc : row(W, j + 1, i);
         const double *Uipr = Uip;
-        const double ybase = base_.walls(g.y(Location::x_face, j));  // the perturbation is about c + s y
-        double *nxo = adv_.x.data() + o, *rxo = adv_prev_.x.data() + o;  // rhs in place of N^{n-1}
-        const double *npx = adv_prev_.x.data() + o, *fx = f.x.data() + o;
-        double *nzo = adv_.z.data() + o, *rzo = adv_prev_.z.data() + o;
-        const double *npz = adv_prev_.z.data() + o, *fz = f.z.data() + o;
+        const double ybase = flow_base.walls(g.y(Location::x_face, j));  // the perturbation is about c + s y
+        double *nxo = m.advection[0] + o, *rxo = m.rhs[0] + o;  // rhs in place of N^{n-1}
+        const double *npx = m.rhs[0] + o, *fx = m.force[0] + o;
+        double *nzo = m.advection[2] + o, *rzo = m.rhs[2] + o;
+        const double *npz = m.rhs[2] + o, *fz = m.force[2] + o;
         periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
           const double uc = Uc[k];
           const double fxy_t = nt * 0.25 * (uc + Ujp[k]) * (Vjpim[k] + Vjp[k]);
@@ -130,7 +128,7 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
         });
       }
       // y-momentum at interior y-faces j (walls: no equation).
-      double *nyo = adv_.y.data() + o, *ryo = adv_prev_.y.data() + o;
+      double *nyo = m.advection[1] + o, *ryo = m.rhs[1] + o;
       if (j == 0 || j == ny) {
         for (int k = 0; k < nz; ++k) nyo[k] = ryo[k] = 0.0;
         continue;
@@ -139,7 +137,7 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
                    *Vjp = row(V, j + 1, i);
       const double *Ul = row(U, j - 1, i), *Uu = row(U, j, i), *Ulp = row(U, j - 1, ip), *Uup = row(U, j, ip);
       const double *Wl = row(W, j - 1, i), *Wu = row(W, j, i);
-      const double *npy = adv_prev_.y.data() + o, *fy = f.y.data() + o;
+      const double *npy = m.rhs[1] + o, *fy = m.force[1] + o;
       periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
         const double vc = Vc[k];
         const double fxy_i = 0.25 * (Ul[k] + Uu[k]) * (Vim[k] + vc);
@@ -155,6 +153,18 @@ void NavierStokes::build_rhs(const StaggeredVector& f) {
       });
     }
   }
+}
+
+void NavierStokes::build_rhs(const StaggeredVector& f) {
+  MomentumRhs m{re_, dt_, beta_, has_prev_, base_};
+  m.velocity = {flow_.u.x.data(), flow_.u.y.data(), flow_.u.z.data()};
+  m.force = {f.x.data(), f.y.data(), f.z.data()};
+  m.advection = {adv_.x.data(), adv_.y.data(), adv_.z.data()};
+  m.rhs = {adv_prev_.x.data(), adv_prev_.y.data(), adv_prev_.z.data()};
+  m.first_level = 0;
+  m.last_level = grid_.ny;
+  m.threads = stokes_.threads();
+  momentum_rhs(grid_, m);
 }
 
 void NavierStokes::step(const StaggeredVector& f) {

@@ -38,6 +38,10 @@ enum class ViscousScheme { automatic, crank_nicolson, backward_euler };
 // viscous relaxation), backward Euler beyond, where the flow is quasi-steady on the scale of a step.
 double viscous_implicitness(ViscousScheme scheme, double re, double dt, double h);
 
+// The implicit part of a step as a Stokes problem: alpha = Re/dt, beta = the implicitness.
+// ConfigError for Re <= 0, dt <= 0 or an implicitness other than 1/2 and 1.
+StokesCoefficients implicit_part(double re, double dt, double implicitness);
+
 class NavierStokes {
  public:
   // re > 0, dt > 0. Starts from the base flow's steady laminar profile at t = 0.

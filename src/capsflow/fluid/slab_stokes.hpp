@@ -56,6 +56,14 @@ class SlabStokesSolver {
   // As StokesSolver::solve (alpha must be 0): the walls' part of u added.
   void solve(const StaggeredVector& f, FlowField& out, const BaseFlow& base = BaseFlow::shear());
 
+  // The y-face above this rank's top cell from the next rank (0 at the top wall): after u's own
+  // levels were set otherwise than by a solve (a restart). Collective.
+  void exchange_top_face(StaggeredVector& u);
+
+  // New coefficients (a Navier-Stokes step of another length): this rank's factorisations again.
+  void set_coefficients(StokesCoefficients c) { modes_solver_.set_coefficients(c); }
+  int threads() const { return threads_; }
+
   const Grid& grid() const { return grid_; }
   const Slab& slab() const { return slab_; }
   StokesCoefficients coefficients() const { return modes_solver_.coefficients(); }
@@ -77,7 +85,6 @@ class SlabStokesSolver {
   MPI_Datatype lines_type(int components, int q) const;
   void all_to_all(const Exchange& e, const Complex* send, Complex* receive);
   Complex* line(int component) { return lines_.data() + line_offset_[component]; }
-  void exchange_top_face(StaggeredVector& u);
 
   Grid grid_;
   MPI_Comm comm_;

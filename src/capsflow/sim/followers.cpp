@@ -131,6 +131,7 @@ bool follow_one(MPI_Comm comm, int& exit_code) {
         case Command::restore: {
           io::Checkpoint received;
           broadcast(comm, received);
+          s->slab()->share_fields(nullptr, received);
           s->restore_state(received);
           break;
         }

@@ -90,22 +90,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
       volume_correction_(cfg.correction.volume),
       separation_(cfg.correction, cfg.smallest_spacing(), cfg.domain.size[0], cfg.domain.size[1], cfg.domain.size[2],
                   cfg.ib.half_width() * grid_.hy) {
-  if (comm != MPI_COMM_NULL) {  // first: it refuses what slabs do not support before anything is made
-    const bool lead = role == RankRole::leader && mpi_rank(comm) == 0 && mpi_size(comm) > 1;
-    if (lead) {
-      announce_simulation(comm, cfg, threads, dt_override);
-      try {
-        slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning_of(cfg));
-      } catch (...) {
-        agree(comm, false);  // the followers drop theirs (sim/followers.cpp)
-        throw;
-      }
-      if (!agree(comm, true)) throw Error(ErrorCategory::numerical, "a follower rank could not build its simulation");
-      leads_.on = true;
-    } else {
-      slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning_of(cfg));
-    }
-  }
+  if (comm != MPI_COMM_NULL) SlabCoupling::check_supported(cfg, comm);  // before anything is made
   for (const auto& c : cfg.capsules) {
     capsules_.push_back(make_capsule(c, capsules_));
     marker_names_.push_back(fmt::format("capsule {} control point", capsules_.size() - 1));
@@ -137,7 +122,23 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   const bool variable = mu_min != 1.0 || mu_max != 1.0;
   const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
   const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart};
-  if (cfg.flow.Re > 0) {
+  if (comm != MPI_COMM_NULL) {  // the fluid on slabs, Stokes or Navier-Stokes (sim/slab_coupling.hpp)
+    const bool lead = role == RankRole::leader && mpi_rank(comm) == 0 && mpi_size(comm) > 1;
+    if (lead) {
+      announce_simulation(comm, cfg, threads, dt_override);
+      try {
+        slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning, dt_, viscous_implicitness(cfg, dt_));
+      } catch (...) {
+        agree(comm, false);  // the followers drop theirs (sim/followers.cpp)
+        throw;
+      }
+      if (!agree(comm, true)) throw Error(ErrorCategory::numerical, "a follower rank could not build its simulation");
+      leads_.on = true;
+    } else {
+      slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning, dt_, viscous_implicitness(cfg, dt_));
+    }
+  }
+  if (cfg.flow.Re > 0 && !slab_) {
     ns_ = std::make_unique<fluid::NavierStokes>(grid_, cfg.flow.Re, dt_, threads, planning, viscous_implicitness(cfg, dt_),
                                                 base_);
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
@@ -365,6 +366,7 @@ void Simulation::apply_substeps(int m) {
   substeps_ = m;
   const double h = dt_ / m;
   if (ns_) ns_->set_time_step(h, viscous_implicitness(cfg_, h));
+  if (slab_ && slab_->navier_stokes()) slab_->navier_stokes()->set_time_step(h, viscous_implicitness(cfg_, h));
   if (ns_ && flow_rate_control_) flow_rate_control_->set_coefficients(cfg_.flow.Re / h, viscous_implicitness(cfg_, h));
 }
 
@@ -377,6 +379,7 @@ void Simulation::set_substeps(int m) {
   apply_substeps(m);
   for (auto& cap : capsules_) cap.has_previous_velocity = false;  // U^{n-1} is a step of another length back
   if (ns_) ns_->set_previous_advection_valid(false);
+  if (slab_ && slab_->navier_stokes()) slab_->navier_stokes()->set_previous_advection_valid(false);
 }
 
 bool Simulation::retry_finer(const io::Checkpoint& snapshot) {

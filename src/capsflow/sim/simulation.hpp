@@ -157,7 +157,10 @@ class Simulation {
   long total_steps() const { return total_steps_; }
   double dt() const { return dt_; }
   // Viscous implicitness of the Navier-Stokes steps (0 for Stokes flow).
-  double implicitness() const { return ns_ ? ns_->implicitness() : 0.0; }
+  double implicitness() const {
+    if (ns_) return ns_->implicitness();
+    return slab_ && slab_->navier_stokes() ? slab_->navier_stokes()->implicitness() : 0.0;
+  }
   const StepEstimate& estimate() const { return estimate_; }
   const std::vector<Capsule>& capsules() const { return capsules_; }
   const fluid::Grid& grid() const { return grid_; }

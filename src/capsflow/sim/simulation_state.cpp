@@ -106,8 +106,11 @@ void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerpri
                                    static_cast<double>(retried_from_step_), static_cast<double>(retried_substeps_),
                                    static_cast<double>(retries_)});
   const fluid::FlowField& f = flow();
-  if (slab_ && !with_flow) {
-    for (const char* name : {"flow_u_x", "flow_u_y", "flow_u_z", "flow_p"}) slot([name] { return std::string(name); }).clear();
+  if (slab_ && !with_flow) {  // this rank's slab only (the state for its own retries)
+    set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
+    set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
+    set_values(slot([] { return std::string("flow_u_z"); }), f.u.z);
+    set_values(slot([] { return std::string("flow_p"); }), f.p);
   } else if (slab_) {  // the whole fields on rank 0, which writes the file; none on the others
     using fluid::Location;
     const fluid::Slab& s = slab_->slab();
@@ -124,6 +127,24 @@ void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerpri
   }
   if (flow_rate_control_)  // the pressure gradient that holds the flow rate is state
     set_values(slot([] { return std::string("flow_rate_drive"); }), std::array<double, 1>{base_.drive});
+  if (const fluid::SlabNavierStokes* sns = slab_ ? slab_->navier_stokes() : nullptr) {
+    const auto& adv = sns->previous_advection();
+    const auto name = [](const char* n) { return [n] { return std::string(n); }; };
+    if (with_flow) {  // whole fields on rank 0
+      using fluid::Location;
+      const fluid::Slab& s = slab_->slab();
+      const MPI_Comm comm = slab_->communicator();
+      fluid::gather_whole(grid_, s, comm, Location::x_face, adv.x, slot(name("ns_advection_x")));
+      fluid::gather_whole(grid_, s, comm, Location::y_face, adv.y, slot(name("ns_advection_y")));
+      fluid::gather_whole(grid_, s, comm, Location::z_face, adv.z, slot(name("ns_advection_z")));
+    } else {
+      set_values(slot(name("ns_advection_x")), adv.x);
+      set_values(slot(name("ns_advection_y")), adv.y);
+      set_values(slot(name("ns_advection_z")), adv.z);
+    }
+    set_values(slot(name("ns_state")), std::array<double, 3>{sns->has_previous_advection() ? 1.0 : 0.0, sns->time(),
+                                                            static_cast<double>(sns->steps())});
+  }
   if (ns_) {
     const fluid::NavierStokes& ns = *ns_;
     const auto& adv = ns.previous_advection();
@@ -137,15 +158,16 @@ void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerpri
 }
 
 void Simulation::restore_state(const io::Checkpoint& c) {
-  if (leads_.on) {  // the followers get the state without the flow, which every step recomputes
+  if (leads_.on) {  // the followers get the state without the fields, then their own levels of them
     command(Command::restore);
     io::Checkpoint light;
     light.fingerprint = c.fingerprint;
     light.step = c.step;
     light.t = c.t;
     for (const auto& [name, a] : c.arrays)
-      light.arrays.emplace_back(name, name.rfind("flow_", 0) == 0 ? std::vector<double>{} : a);
+      light.arrays.emplace_back(name, SlabCoupling::field_location(name) ? std::vector<double>{} : a);
     broadcast(slab_->communicator(), light);
+    slab_->share_fields(&c, light);
   }
   restore_state_impl(c);
 }
@@ -169,7 +191,24 @@ void Simulation::restore_state_impl(const io::Checkpoint& c) {
   restore_correction_records(c);
   restore_step_recovery(c);
   if (slab_) {
-    slab_->restore_flow(c.array("flow_u_x"), c.array("flow_u_y"), c.array("flow_u_z"), c.array("flow_p"));
+    using fluid::Location;
+    const fluid::Slab& s = slab_->slab();
+    fluid::FlowField& f = slab_->flow();
+    SlabCoupling::restore_part(grid_, s, Location::x_face, c.array("flow_u_x"), f.u.x, "flow_u_x");
+    SlabCoupling::restore_part(grid_, s, Location::y_face, c.array("flow_u_y"), f.u.y, "flow_u_y");
+    SlabCoupling::restore_part(grid_, s, Location::z_face, c.array("flow_u_z"), f.u.z, "flow_u_z");
+    SlabCoupling::restore_part(grid_, s, Location::centre, c.array("flow_p"), f.p, "flow_p");
+    if (fluid::SlabNavierStokes* sns = slab_->navier_stokes()) {
+      auto& adv = sns->previous_advection();
+      SlabCoupling::restore_part(grid_, s, Location::x_face, c.array("ns_advection_x"), adv.x, "ns_advection_x");
+      SlabCoupling::restore_part(grid_, s, Location::y_face, c.array("ns_advection_y"), adv.y, "ns_advection_y");
+      SlabCoupling::restore_part(grid_, s, Location::z_face, c.array("ns_advection_z"), adv.z, "ns_advection_z");
+      const auto& st = c.array("ns_state");
+      sns->set_previous_advection_valid(st.at(0) != 0.0);
+      sns->set_time(st.at(1));
+      sns->set_steps(static_cast<long>(st.at(2)));
+    }
+    slab_->refresh_top_face();
   } else {
     fluid::FlowField& f = ns_ ? ns_->flow() : stokes_flow_;
     fill(f.u.x, c.array("flow_u_x"), "flow_u_x");

@@ -18,7 +18,6 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
     throw UnsupportedError(what + " is not yet supported on MPI slabs (" + std::to_string(ranks) +
                            " rank(s)); run it on one rank without mpirun");
   };
-  if (cfg.flow.Re > 0) refuse("flow.Re = " + std::to_string(cfg.flow.Re) + " (Navier-Stokes)");
   for (std::size_t c = 0; c < cfg.capsules.size(); ++c)
     if (cfg.capsules[c].viscosity_ratio != 1.0)
       refuse("capsule[" + std::to_string(c) + "].viscosity_ratio = " + std::to_string(cfg.capsules[c].viscosity_ratio));
@@ -26,6 +25,12 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
     refuse("ib.velocity_correction other than \"none\"");
   if (cfg.flow.drive == config::DriveChoice::flow_rate) refuse("flow.drive = \"flow_rate\"");
   if (cfg.output.fields_every > 0) refuse("output.fields_every = " + std::to_string(cfg.output.fields_every) + " (fluid snapshots)");
+  // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
+  const auto& n = cfg.grid.cells;
+  if (n[1] < ranks)
+    throw ConfigError("grid.cells = [" + std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " + std::to_string(n[2]) +
+                      "] cannot be split into " + std::to_string(ranks) + " slabs of y-levels: at most " +
+                      std::to_string(n[1]) + " ranks (or more cells in y)");
   return comm;
 }
 
@@ -34,28 +39,33 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
 void SlabCoupling::check_supported(const config::Config& cfg, MPI_Comm comm) { (void)supported_on_slabs(cfg, comm); }
 
 SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, const fluid::BaseFlow& base,
-                           MPI_Comm comm, int threads, fluid::Planning planning)
-    : grid_(grid),
-      comm_(comm),
-      stokes_(grid, fluid::StokesCoefficients{0.0, 1.0}, supported_on_slabs(cfg, comm), threads, planning),
-      force_(fluid::slab_vector(grid, stokes_.slab())),
-      flow_(fluid::slab_flow(grid, stokes_.slab())) {
-  const fluid::Slab& s = stokes_.slab();
+                           MPI_Comm comm, int threads, fluid::Planning planning, double dt, double implicitness)
+    : grid_(grid), comm_(supported_on_slabs(cfg, comm)) {
+  if (cfg.flow.Re > 0) {
+    ns_ = std::make_unique<fluid::SlabNavierStokes>(grid, cfg.flow.Re, dt, comm, threads, planning, implicitness, base);
+    if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
+  } else {
+    stokes_.emplace(grid, fluid::StokesCoefficients{0.0, 1.0}, comm, threads, planning);
+    flow_ = fluid::slab_flow(grid, stokes_->slab());
+    // The laminar flow on this rank's levels, as fluid::set_laminar gives it on the whole grid.
+    const fluid::Slab& s = stokes_->slab();
+    for (int l = 0; l < s.nj; ++l) {
+      const double u = base.laminar_on_grid(grid, grid.y(fluid::Location::x_face, s.j0 + l));
+      std::fill(flow_.u.x.begin() + static_cast<std::ptrdiff_t>(l * grid.plane()),
+                flow_.u.x.begin() + static_cast<std::ptrdiff_t>((l + 1) * grid.plane()), u);
+    }
+  }
+  const fluid::Slab& s = slab();
+  force_ = fluid::slab_vector(grid, s);
   const int halo = static_cast<int>(std::ceil(ib::support_half_width(cfg.ib.kernel))) + 1;
   const fluid::Location at[3] = {fluid::Location::x_face, fluid::Location::y_face, fluid::Location::z_face};
   for (int d = 0; d < 3; ++d) halo_[d].emplace(grid, s, comm, at[d], halo, halo);
-  // The laminar flow on this rank's levels, as fluid::set_laminar gives it on the whole grid.
-  for (int l = 0; l < s.nj; ++l) {
-    const double u = base.laminar_on_grid(grid, grid.y(fluid::Location::x_face, s.j0 + l));
-    std::fill(flow_.u.x.begin() + static_cast<std::ptrdiff_t>(l * grid.plane()),
-              flow_.u.x.begin() + static_cast<std::ptrdiff_t>((l + 1) * grid.plane()), u);
-  }
 }
 
 // The lattices' levels in a slab field: the y-faces' lattice holds the interior faces, so its
 // level j is the field's level j + 1.
 std::array<ib::LevelWindow, 3> SlabCoupling::own_windows() const {
-  const fluid::Slab& s = stokes_.slab();
+  const fluid::Slab& s = slab();
   return {ib::LevelWindow{s.j0, s.nj}, ib::LevelWindow{s.j0 - 1, s.nj}, ib::LevelWindow{s.j0, s.nj}};
 }
 
@@ -70,7 +80,7 @@ void SlabCoupling::spread(ib::MarkerTransfer& transfer, const std::vector<const 
   transfer.restrict_spreading_to(own_windows());  // own levels only: not the copy of the face above
   transfer.locate_and_spread(sets, names, forces, {force_.x.data(), force_.y.data(), force_.z.data()}, drive);
   // The rank that holds a marker's cell interpolates it: its halo holds the kernel's support.
-  const fluid::Slab& s = stokes_.slab();
+  const fluid::Slab& s = slab();
   mine_.resize(transfer.markers());
   std::size_t m = 0;
   for (const auto* set : sets)
@@ -80,31 +90,74 @@ void SlabCoupling::spread(ib::MarkerTransfer& transfer, const std::vector<const 
     }
 }
 
-void SlabCoupling::restore_flow(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& w,
-                                const std::vector<double>& p) {
-  const fluid::Slab& s = stokes_.slab();
-  auto part = [&](const std::vector<double>& whole, fluid::Location l, fluid::RealArray& into, const char* name) {
-    if (whole.empty()) return;
-    if (whole.size() != grid_.size(l))
-      throw IoError(std::string("checkpoint array ") + name + " has " + std::to_string(whole.size()) +
-                    " values, this grid needs " + std::to_string(grid_.size(l)));
-    const std::size_t first = grid_.plane() * static_cast<std::size_t>(s.j0);
-    std::copy(whole.begin() + static_cast<std::ptrdiff_t>(first),
-              whole.begin() + static_cast<std::ptrdiff_t>(first + into.size()), into.begin());
-  };
-  part(u, fluid::Location::x_face, flow_.u.x, "flow_u_x");
-  part(v, fluid::Location::y_face, flow_.u.y, "flow_u_y");
-  part(w, fluid::Location::z_face, flow_.u.z, "flow_u_z");
-  part(p, fluid::Location::centre, flow_.p, "flow_p");
+void SlabCoupling::restore_part(const fluid::Grid& g, const fluid::Slab& s, fluid::Location l, const std::vector<double>& from,
+                                fluid::RealArray& into, const std::string& name) {
+  if (from.empty()) return;
+  if (from.size() != g.size(l) && from.size() <= into.size() && from.size() % g.plane() == 0) {
+    std::copy(from.begin(), from.end(), into.begin());  // this rank's part: its own levels, or its slab
+    return;
+  }
+  if (from.size() != g.size(l))
+    throw IoError("checkpoint array " + name + " has " + std::to_string(from.size()) + " values, this grid needs " +
+                  std::to_string(g.size(l)) + " (or this rank's " + std::to_string(into.size()) + ")");
+  const std::size_t first = g.plane() * static_cast<std::size_t>(s.j0);
+  std::copy(from.begin() + static_cast<std::ptrdiff_t>(first),
+            from.begin() + static_cast<std::ptrdiff_t>(first + into.size()), into.begin());
 }
 
-void SlabCoupling::solve(const fluid::BaseFlow& base) { stokes_.solve(force_, flow_, base); }
+std::optional<fluid::Location> SlabCoupling::field_location(const std::string& name) {
+  using fluid::Location;
+  if (name == "flow_u_x" || name == "ns_advection_x") return Location::x_face;
+  if (name == "flow_u_y" || name == "ns_advection_y") return Location::y_face;
+  if (name == "flow_u_z" || name == "ns_advection_z") return Location::z_face;
+  if (name == "flow_p") return Location::centre;
+  return std::nullopt;
+}
+
+void SlabCoupling::share_fields(const io::Checkpoint* whole, io::Checkpoint& light) const {
+  const fluid::Slab& s = slab();
+  MPI_Datatype plane = MPI_DATATYPE_NULL;
+  mpi_check(MPI_Type_contiguous(static_cast<int>(grid_.plane()), MPI_DOUBLE, &plane), "MPI_Type_contiguous (plane)");
+  mpi_check(MPI_Type_commit(&plane), "MPI_Type_commit (plane)");
+  for (std::size_t a = 0; a < light.arrays.size(); ++a) {
+    auto& [name, values] = light.arrays[a];
+    const auto l = field_location(name);
+    if (!l) continue;
+    int present = whole != nullptr && !whole->arrays.at(a).second.empty() ? 1 : 0;
+    mpi_check(MPI_Bcast(&present, 1, MPI_INT, 0, comm_), "MPI_Bcast (checkpoint field)");
+    if (present == 0) continue;
+    // Each rank's own levels: its cells', the top wall's y-face with the rank whose cells reach it.
+    std::vector<int> counts(static_cast<std::size_t>(s.ranks)), offsets(static_cast<std::size_t>(s.ranks));
+    for (int q = 0; q < s.ranks; ++q) {
+      const ItemRange cells = s.levels_of(grid_, q);
+      const bool top = *l == fluid::Location::y_face && cells.begin < cells.end && cells.end == grid_.ny;
+      counts[q] = cells.end - cells.begin + (top ? 1 : 0);
+      offsets[q] = cells.begin;
+    }
+    values.resize(static_cast<std::size_t>(counts[s.rank]) * grid_.plane());
+    const double* from = whole != nullptr ? whole->arrays[a].second.data() : nullptr;
+    mpi_check(MPI_Scatterv(from, counts.data(), offsets.data(), plane, values.data(), counts[s.rank], plane, 0, comm_),
+              "MPI_Scatterv (checkpoint field)");
+  }
+  MPI_Type_free(&plane);
+}
+
+void SlabCoupling::refresh_top_face() {
+  if (ns_) ns_->stokes().exchange_top_face(ns_->flow().u);
+  else stokes_->exchange_top_face(flow_.u);
+}
+
+void SlabCoupling::solve(const fluid::BaseFlow& base) {
+  if (ns_) ns_->step(force_);
+  else stokes_->solve(force_, flow_, base);
+}
 
 void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out) {
   const double start = MPI_Wtime();
-  halo_[0]->fill(flow_.u.x, ghosted_[0]);
-  halo_[1]->fill(flow_.u.y, ghosted_[1]);
-  halo_[2]->fill(flow_.u.z, ghosted_[2]);
+  const fluid::StaggeredVector& u = flow().u;
+  halo_[0]->fill(u.x, ghosted_[0]);
+  halo_[1]->fill(u.y, ghosted_[1]);
+  halo_[2]->fill(u.z, ghosted_[2]);
   transfer_seconds_ += MPI_Wtime() - start;
   // Markers of other ranks: -0.0, the identity of the sum below.
   std::size_t m = 0;

@@ -8,7 +8,7 @@
 //   spread       every rank locates every marker and spreads onto its own levels
 //                (ib::MarkerTransfer with level windows): each grid point gets the whole grid's
 //                sum, in the same (capsule, marker) order;
-//   solve        fluid::SlabStokesSolver;
+//   solve        fluid::SlabStokesSolver (Stokes) or fluid::SlabNavierStokes (flow.Re > 0);
 //   interpolate  the velocity's halo levels from their owners (fluid::SlabHalo, ceil(half width)
 //                + 1 levels on each side), each marker interpolated by the rank that holds its
 //                cell, and one MPI_Allreduce that gives every rank every marker's velocity. The
@@ -17,9 +17,10 @@
 // So the capsules move bitwise as in the whole-grid run, for any number of ranks, when the FFT
 // plans are the same (solver.fft_planning = "estimate"; measure may pick other plans per process).
 //
-// Not on slabs yet (UnsupportedError naming the key, before anything is allocated): Navier-Stokes
-// (flow.Re > 0), a viscosity contrast (viscosity_ratio != 1), ib.velocity_correction other than
-// none, flow.drive = "flow_rate". Memory: the capsules and the marker weights are on every rank.
+// The fluid is Stokes (flow.Re = 0, fluid::SlabStokesSolver) or Navier-Stokes (fluid::SlabNavierStokes).
+// Not on slabs yet (UnsupportedError naming the key, before anything is allocated): a viscosity
+// contrast (viscosity_ratio != 1), ib.velocity_correction other than none, flow.drive =
+// "flow_rate", fluid snapshots. Memory: the capsules and the marker weights are on every rank.
 #include <mpi.h>
 
 #include <array>
@@ -34,8 +35,10 @@
 #include "capsflow/fluid/grid.hpp"
 #include "capsflow/fluid/slab.hpp"
 #include "capsflow/fluid/slab_halo.hpp"
+#include "capsflow/fluid/slab_navier_stokes.hpp"
 #include "capsflow/fluid/slab_stokes.hpp"
 #include "capsflow/ib/marker_transfer.hpp"
+#include "capsflow/io/checkpoint.hpp"
 
 namespace capsflow::sim {
 
@@ -47,13 +50,18 @@ class SlabCoupling {
 
   // Throws UnsupportedError for what is not on slabs yet (above), ConfigError for a grid that
   // cannot be split. Collective.
+  // `dt`, `implicitness`: of the Navier-Stokes steps (flow.Re > 0; unused in Stokes flow).
   SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, const fluid::BaseFlow& base, MPI_Comm comm,
-               int threads, fluid::Planning planning);
+               int threads, fluid::Planning planning, double dt, double implicitness);
 
-  const fluid::Slab& slab() const { return stokes_.slab(); }
+  const fluid::Slab& slab() const { return ns_ ? ns_->slab() : stokes_->slab(); }
   MPI_Comm communicator() const { return comm_; }
-  // This rank's slab of the flow of the last solve (the laminar flow before the first).
-  const fluid::FlowField& flow() const { return flow_; }
+  // This rank's slab of the flow of the last solve (the laminar flow, or rest, before the first).
+  const fluid::FlowField& flow() const { return ns_ ? ns_->flow() : flow_; }
+  fluid::FlowField& flow() { return ns_ ? ns_->flow() : flow_; }
+  // The Navier-Stokes state (flow.Re > 0), else nullptr.
+  fluid::SlabNavierStokes* navier_stokes() { return ns_.get(); }
+  const fluid::SlabNavierStokes* navier_stokes() const { return ns_.get(); }
 
   // f = drive + the membranes' forces on this rank's levels, at the markers `sets` (located here).
   void spread(ib::MarkerTransfer& transfer, const std::vector<const std::vector<Vec3>*>& sets,
@@ -63,15 +71,25 @@ class SlabCoupling {
   // Every marker's velocity on every rank, at the markers of the last spread. Collective.
   void interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out);
 
-  // The flow from a checkpoint's whole fields (this rank's levels of them); empty arrays (the
-  // checkpoint another rank than 0 keeps for retries: sim::Simulation::save_state_into) leave it.
-  // The Stokes flow is recomputed in every step, so it is output, not state. IoError for other sizes.
-  void restore_flow(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& w,
-                    const std::vector<double>& p);
+  // A field of the flow (or of the Navier-Stokes advection history) from a checkpoint's array: the
+  // whole field (this rank's levels of it), this rank's slab part (the in-memory state for
+  // retries), or nothing (left as it is). IoError naming the array for other sizes.
+  static void restore_part(const fluid::Grid& g, const fluid::Slab& s, fluid::Location l, const std::vector<double>& from,
+                           fluid::RealArray& into, const std::string& name);
+  // After the flow's own levels were restored: the top y-face copied from the next rank. Collective.
+  void refresh_top_face();
+  // Whether a checkpoint array is a field of the fluid state (flow_*, ns_advection_*), and where.
+  static std::optional<fluid::Location> field_location(const std::string& name);
+  // For a restore on every rank from rank 0's checkpoint `whole` (nullptr on the other ranks):
+  // each rank's own levels of its fields into `light`, whose field arrays came empty (the broadcast
+  // of rank 0's checkpoint without them: a rank never holds the whole fluid). Collective.
+  void share_fields(const io::Checkpoint* whole, io::Checkpoint& light) const;
 
   // Seconds this rank spent in the fluid's all-to-alls and halo faces, and in the transfer's halos
   // and reduction (waiting for the others included).
-  double communication_seconds() const { return stokes_.communication_seconds() + transfer_seconds_; }
+  double communication_seconds() const {
+    return (ns_ ? ns_->communication_seconds() : stokes_->communication_seconds()) + transfer_seconds_;
+  }
 
  private:
   std::array<ib::LevelWindow, 3> own_windows() const;
@@ -79,9 +97,10 @@ class SlabCoupling {
 
   fluid::Grid grid_;
   MPI_Comm comm_;
-  fluid::SlabStokesSolver stokes_;
+  std::optional<fluid::SlabStokesSolver> stokes_;  // Stokes flow
+  std::unique_ptr<fluid::SlabNavierStokes> ns_;    // or Navier-Stokes
   fluid::StaggeredVector force_;
-  fluid::FlowField flow_;
+  fluid::FlowField flow_;                          // Stokes flow's
   std::array<std::optional<fluid::SlabHalo>, 3> halo_;  // of u, v, w
   std::array<fluid::RealArray, 3> ghosted_;
   std::vector<char> mine_;       // per marker: this rank interpolates it

@@ -1,0 +1,84 @@
+#include "capsflow/fluid/slab_navier_stokes.hpp"
+
+#include <algorithm>
+
+#include "capsflow/fluid/momentum_rhs.hpp"
+#include "capsflow/fluid/navier_stokes.hpp"
+
+namespace capsflow::fluid {
+
+SlabNavierStokes::SlabNavierStokes(const Grid& grid, double re, double dt, MPI_Comm comm, int threads, Planning planning,
+                                   double implicitness, BaseFlow base)
+    : grid_(grid),
+      re_(re),
+      dt_(dt),
+      beta_(implicitness),
+      base_(base),
+      stokes_(grid, implicit_part(re, dt, implicitness), comm, threads, planning),
+      flow_(slab_flow(grid, stokes_.slab())),
+      adv_(slab_vector(grid, stokes_.slab())),
+      adv_prev_(slab_vector(grid, stokes_.slab())) {
+  const Location at[3] = {Location::x_face, Location::y_face, Location::z_face};
+  for (int d = 0; d < 3; ++d) halo_[d].emplace(grid, stokes_.slab(), comm, at[d], 1, 1);
+  set_laminar();
+}
+
+void SlabNavierStokes::set_laminar() {
+  const Slab& s = stokes_.slab();
+  for (int l = 0; l < s.nj; ++l) {
+    const double u = base_.laminar_on_grid(grid_, grid_.y(Location::x_face, s.j0 + l));
+    std::fill_n(flow_.u.x.begin() + static_cast<std::ptrdiff_t>(l * grid_.plane()), grid_.plane(), u);
+  }
+  std::fill(flow_.u.y.begin(), flow_.u.y.end(), 0.0);
+  std::fill(flow_.u.z.begin(), flow_.u.z.end(), 0.0);
+  std::fill(flow_.p.begin(), flow_.p.end(), 0.0);
+  has_prev_ = false;
+  t_ = 0;
+  steps_ = 0;
+}
+
+void SlabNavierStokes::set_rest() {
+  set_laminar();
+  std::fill(flow_.u.x.begin(), flow_.u.x.end(), 0.0);
+}
+
+void SlabNavierStokes::set_time_step(double dt, double implicitness) {
+  stokes_.set_coefficients(implicit_part(re_, dt, implicitness));
+  dt_ = dt;
+  beta_ = implicitness;
+}
+
+void SlabNavierStokes::step(const StaggeredVector& f) {
+  const Slab& s = stokes_.slab();
+  const double start = MPI_Wtime();
+  halo_[0]->fill(flow_.u.x, ghosted_[0]);
+  halo_[1]->fill(flow_.u.y, ghosted_[1]);
+  halo_[2]->fill(flow_.u.z, ghosted_[2]);
+  halo_seconds_ += MPI_Wtime() - start;
+  if (s.nj > 0) {
+    MomentumRhs m{re_, dt_, beta_, has_prev_, base_};
+    m.velocity = {ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()};
+    m.velocity_first = halo_[0]->first();  // the same for the three (cell levels and the faces below them)
+    m.force = {f.x.data(), f.y.data(), f.z.data()};
+    m.advection = {adv_.x.data(), adv_.y.data(), adv_.z.data()};
+    m.rhs = {adv_prev_.x.data(), adv_prev_.y.data(), adv_prev_.z.data()};
+    m.out_first = s.j0;
+    m.first_level = s.j0;
+    // This rank's cells and the y-faces below them; the rank at the top also the top wall's face.
+    m.last_level = s.holds_top_wall(grid_) ? grid_.ny : s.j0 + s.nj - 1;
+    m.threads = stokes_.threads();
+    momentum_rhs(grid_, m);
+  }
+  stokes_.solve_perturbation(adv_prev_, flow_.u, flow_.p);  // adv_prev_ holds the rhs now
+  for (int l = 0; l < s.nj; ++l) {
+    const double y = base_.walls(grid_.y(Location::x_face, s.j0 + l));
+    double* u = flow_.u.x.data() + static_cast<std::size_t>(l) * grid_.plane();
+    for (std::size_t q = 0; q < grid_.plane(); ++q) u[q] += y;
+  }
+  std::swap(adv_prev_, adv_);  // N^n becomes N^{n-1}; the spent rhs buffer takes the next N
+  has_prev_ = true;
+  t_ += dt_;
+  ++steps_;
+}
+
+}  // namespace capsflow::fluid
