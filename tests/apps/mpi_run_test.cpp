@@ -92,6 +92,18 @@ TEST_F(MpiRun, ARunOfOneProcessResumesOnTwoRanksAsIfNeverStopped) {
   EXPECT_EQ(read(dir / "straight" / "fluid.csv"), read(dir / "parts" / "fluid.csv"));
 }
 
+// A checkpoint written on 3 ranks resumes on 2 as the run that never stopped.
+TEST_F(MpiRun, ACheckpointOfThreeRanksResumesOnTwo) {
+  const Result straight = alone("run --out " + (dir / "straight").string() + " " + kCase + "--set time.t_end=1.0");
+  ASSERT_EQ(straight.code, 0) << straight.output;
+  const Result half = on_ranks(3, "run --out " + (dir / "parts").string() + " " + kCase + "--set time.t_end=0.5");
+  ASSERT_EQ(half.code, 0) << half.output;
+  const Result rest = on_ranks(2, "resume " + (dir / "parts").string() + " --no-plots --set time.t_end=1.0");
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  EXPECT_EQ(read(dir / "straight" / "capsules.csv"), read(dir / "parts" / "capsules.csv"));
+  EXPECT_EQ(read(dir / "straight" / "fluid.csv"), read(dir / "parts" / "fluid.csv"));
+}
+
 TEST_F(MpiRun, WhatRanksDoNotDoYetIsRefusedBeforeARunDirectoryExists) {
   const Result lambda = on_ranks(2, "run --out " + (dir / "lambda").string() + " " + kCase + "--set capsule[0].viscosity_ratio=5.0");
   EXPECT_EQ(lambda.code, 5) << lambda.output;

@@ -67,6 +67,11 @@ TEST(SlabSimulation, NavierStokesAtThePapersReynoldsNumber) {
   expect_same_steps(small({"flow.Re=1.0", "flow.initial=\"rest\""}), 4, 2);           // Crank-Nicolson, impulsive start
 }
 
+TEST(SlabSimulation, TheSmoothingVelocityCorrection) {
+  expect_same_steps(small({"ib.velocity_correction=\"smoothing\""}), 4, 1);
+  expect_same_steps(small({"ib.velocity_correction=\"smoothing\"", "flow.base=\"poiseuille\"", "flow.Re=0.001"}), 4, 1);
+}
+
 TEST(SlabSimulation, PoiseuilleAndTwoThreadsPerRank) {
   expect_same_steps(small({"flow.base=\"poiseuille\"", "capsule[0].center=[0.0, 1.3, 0.0]"}), 4, 2);
 }
@@ -126,7 +131,7 @@ TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
     }
   };
   refused({"capsule[0].viscosity_ratio=5.0"}, "capsule[0].viscosity_ratio");
-  refused({"ib.velocity_correction=\"smoothing\""}, "ib.velocity_correction");
+  refused({"ib.velocity_correction=\"full\""}, "ib.velocity_correction");
   refused({"output.fields_every=10"}, "output.fields_every");
   sim::Simulation s(small({}), 1, std::nullopt, MPI_COMM_WORLD);
   EXPECT_THROW(s.start_from(s.save_state("x"), "another run"), UnsupportedError);

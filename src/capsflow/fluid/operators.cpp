@@ -119,6 +119,42 @@ void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, do
       }
 }
 
+ItemRange sharpen_levels(const Grid& g, Location l, const RealArray& f, int first, int levels, double ub, double ut,
+                         double beta, RealArray& out) {
+  out.resize(f.size());
+  const int all = g.levels(l);
+  // A level needs its neighbours in y, unless a wall stands in for them.
+  const int begin = first == 0 ? 0 : first + 1, end = first + levels == all ? all : first + levels - 1;
+  const std::size_t plane = g.plane();
+  auto at = [&](int j, int i, int k) { return static_cast<std::size_t>(j - first) * plane + static_cast<std::size_t>(i) * g.nz + k; };
+  for (int j = begin; j < end; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {
+        const std::size_t c = at(j, i, k);
+        const double fc = f[c];
+        if (l == Location::y_face) {
+          if (j == 0 || j == g.ny) {
+            out[c] = fc;
+            continue;
+          }
+          // face_second_differences, on these rows
+          const double dx = f[at(j, up(i, g.nx), k)] - 2 * fc + f[at(j, dn(i, g.nx), k)];
+          const double dy = f[at(j + 1, i, k)] - 2 * fc + f[at(j - 1, i, k)];
+          const double dz = f[at(j, i, up(k, g.nz))] - 2 * fc + f[at(j, i, dn(k, g.nz))];
+          out[c] = fc - beta * (dx + dy + dz);
+          continue;
+        }
+        // centred_second_differences, on these rows
+        const double fb = j > 0 ? f[at(j - 1, i, k)] : 2 * ub - fc;
+        const double ft = j + 1 < g.ny ? f[at(j + 1, i, k)] : 2 * ut - fc;
+        const double dx = f[at(j, up(i, g.nx), k)] - 2 * fc + f[at(j, dn(i, g.nx), k)];
+        const double dy = ft - 2 * fc + fb;
+        const double dz = f[at(j, i, up(k, g.nz))] - 2 * fc + f[at(j, i, dn(k, g.nz))];
+        out[c] = fc - beta * (dx + dy + dz);
+      }
+  return {begin, std::max(begin, end)};
+}
+
 void sharpen(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top, double beta,
              StaggeredVector& out) {
   sharpen_centred(g, u.x, u_wall_bottom, u_wall_top, beta, out.x);

@@ -7,6 +7,7 @@
 // the walls and see the wall velocity through the ghost value u_{-1} = 2 u_wall - u_0 (second-order
 // globally). Inputs are total velocities; wall speeds are those of Grid (u = -+Ly/2, v = w = 0).
 // Units: a derivative divides by length.
+#include "capsflow/core/thread_share.hpp"
 #include "capsflow/fluid/grid.hpp"
 
 namespace capsflow::fluid {
@@ -27,6 +28,14 @@ void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, do
 // beta h_k^2 d^2/dx_k^2 on each axis), with the same wall values as laplacian(); y-component on
 // interior faces only (wall levels copied from u). It undoes the smoothing sum_k beta h_k^2 d^2/dx_k^2
 // that a kernel of second moment beta adds when it averages a field (ib/velocity_correction.hpp).
+// sharpen() of one component on the levels a field array holds (row r is the whole field's level
+// first + r, `levels` rows: an MPI slab with its halo, slab_halo.hpp), with the same arithmetic:
+// out gets the rows whose neighbours in y the array holds (or a wall gives), and the returned range
+// says which levels those are. ub, ut: the component's wall values (u: the walls' speeds; w: 0;
+// v: unused, its wall levels are copied).
+ItemRange sharpen_levels(const Grid& g, Location l, const RealArray& f, int first, int levels, double ub, double ut,
+                         double beta, RealArray& out);
+
 void sharpen(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top, double beta,
              StaggeredVector& out);
 

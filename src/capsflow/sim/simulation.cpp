@@ -305,7 +305,7 @@ void Simulation::solve_fluid() {
 void Simulation::interpolate_velocities() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) velocity_sets_[c] = &capsules_[c].U;
   if (slab_) {
-    slab_->interpolate(*transfer_, velocity_sets_);
+    slab_->interpolate(*transfer_, velocity_sets_, base_);
     return;
   }
   marker_velocity_->interpolate(*transfer_, flow().u, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), marker_normals_,

@@ -6,6 +6,7 @@
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/core/mpi_session.hpp"
+#include "capsflow/fluid/operators.hpp"
 #include "capsflow/ib/kernels.hpp"
 
 namespace capsflow::sim {
@@ -21,8 +22,7 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
   for (std::size_t c = 0; c < cfg.capsules.size(); ++c)
     if (cfg.capsules[c].viscosity_ratio != 1.0)
       refuse("capsule[" + std::to_string(c) + "].viscosity_ratio = " + std::to_string(cfg.capsules[c].viscosity_ratio));
-  if (cfg.ib.velocity_correction != config::VelocityCorrectionChoice::none)
-    refuse("ib.velocity_correction other than \"none\"");
+  if (cfg.ib.velocity_correction == config::VelocityCorrectionChoice::full) refuse("ib.velocity_correction = \"full\"");
   if (cfg.flow.drive == config::DriveChoice::flow_rate) refuse("flow.drive = \"flow_rate\"");
   if (cfg.output.fields_every > 0) refuse("output.fields_every = " + std::to_string(cfg.output.fields_every) + " (fluid snapshots)");
   // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
@@ -40,7 +40,10 @@ void SlabCoupling::check_supported(const config::Config& cfg, MPI_Comm comm) { (
 
 SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, const fluid::BaseFlow& base,
                            MPI_Comm comm, int threads, fluid::Planning planning, double dt, double implicitness)
-    : grid_(grid), comm_(supported_on_slabs(cfg, comm)) {
+    : grid_(grid),
+      comm_(supported_on_slabs(cfg, comm)),
+      smoothing_(cfg.ib.velocity_correction == config::VelocityCorrectionChoice::smoothing),
+      second_moment_(ib::kernel_spec(cfg.ib.kernel).second_moment) {
   if (cfg.flow.Re > 0) {
     ns_ = std::make_unique<fluid::SlabNavierStokes>(grid, cfg.flow.Re, dt, comm, threads, planning, implicitness, base);
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
@@ -152,7 +155,8 @@ void SlabCoupling::solve(const fluid::BaseFlow& base) {
   else stokes_->solve(force_, flow_, base);
 }
 
-void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out) {
+void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out,
+                               const fluid::BaseFlow& base) {
   const double start = MPI_Wtime();
   const fluid::StaggeredVector& u = flow().u;
   halo_[0]->fill(u.x, ghosted_[0]);
@@ -164,10 +168,25 @@ void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::ve
   for (auto* set : out)
     for (Vec3& U : *set)
       if (mine_[m++] == 0) U = Vec3{-0.0, -0.0, -0.0};
+  // ib.velocity_correction = "smoothing": J of the sharpened field (sim/marker_velocity.hpp), on the
+  // halo's levels whose neighbours it holds (two levels around the slab: what the kernels read).
+  std::array<const double*, 3> read{ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()};
+  std::array<ib::LevelWindow, 3> windows = halo_windows();
+  if (smoothing_) {
+    const fluid::Location at[3] = {fluid::Location::x_face, fluid::Location::y_face, fluid::Location::z_face};
+    const double wall_bottom[3] = {base.u_bottom(grid_.ly), 0.0, 0.0}, wall_top[3] = {base.u_top(grid_.ly), 0.0, 0.0};
+    for (int d = 0; d < 3; ++d) {
+      const ItemRange valid = fluid::sharpen_levels(grid_, at[d], ghosted_[d], halo_[d]->first(), halo_[d]->levels(),
+                                                    wall_bottom[d], wall_top[d], second_moment_, sharpened_[d]);
+      // Only the valid rows: a kernel that reached beyond them is the halo error below.
+      read[d] = sharpened_[d].data() + static_cast<std::size_t>(valid.begin - halo_[d]->first()) * grid_.plane();
+      windows[d] = {valid.begin - (d == 1 ? 1 : 0), valid.end - valid.begin};  // the y-faces' lattice: level j = face j + 1
+    }
+  }
   // A kernel that reaches past the halo is an error on every rank, not a hang in the reduction.
   std::string reached_out;
   try {
-    transfer.interpolate({ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()}, halo_windows(), mine_, out);
+    transfer.interpolate(read, windows, mine_, out);
   } catch (const NumericalError& e) {
     reached_out = e.what();
   }

@@ -18,9 +18,10 @@
 // plans are the same (solver.fft_planning = "estimate"; measure may pick other plans per process).
 //
 // The fluid is Stokes (flow.Re = 0, fluid::SlabStokesSolver) or Navier-Stokes (fluid::SlabNavierStokes).
+// The velocity correction none or smoothing (the sharpened field on the halo's levels).
 // Not on slabs yet (UnsupportedError naming the key, before anything is allocated): a viscosity
-// contrast (viscosity_ratio != 1), ib.velocity_correction other than none, flow.drive =
-// "flow_rate", fluid snapshots. Memory: the capsules and the marker weights are on every rank.
+// contrast (viscosity_ratio != 1), ib.velocity_correction = "full", flow.drive = "flow_rate",
+// fluid snapshots. Memory: the capsules and the marker weights are on every rank.
 #include <mpi.h>
 
 #include <array>
@@ -69,7 +70,8 @@ class SlabCoupling {
               const std::array<double, 3>& drive);
   void solve(const fluid::BaseFlow& base);
   // Every marker's velocity on every rank, at the markers of the last spread. Collective.
-  void interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out);
+  void interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out,
+                   const fluid::BaseFlow& base);
 
   // A field of the flow (or of the Navier-Stokes advection history) from a checkpoint's array: the
   // whole field (this rank's levels of it), this rank's slab part (the in-memory state for
@@ -102,7 +104,9 @@ class SlabCoupling {
   fluid::StaggeredVector force_;
   fluid::FlowField flow_;                          // Stokes flow's
   std::array<std::optional<fluid::SlabHalo>, 3> halo_;  // of u, v, w
-  std::array<fluid::RealArray, 3> ghosted_;
+  std::array<fluid::RealArray, 3> ghosted_, sharpened_;
+  bool smoothing_;         // ib.velocity_correction = "smoothing"
+  double second_moment_;   // the kernel's beta (ib/kernels.hpp)
   std::vector<char> mine_;       // per marker: this rank interpolates it
   std::vector<double> sum_;      // every marker's velocity, for the reduction
   double transfer_seconds_ = 0;
