@@ -67,8 +67,10 @@ TEST(SlabSimulation, NavierStokesAtThePapersReynoldsNumber) {
   expect_same_steps(small({"flow.Re=1.0", "flow.initial=\"rest\""}), 4, 2);           // Crank-Nicolson, impulsive start
 }
 
-TEST(SlabSimulation, TheSmoothingVelocityCorrection) {
+TEST(SlabSimulation, TheVelocityCorrections) {
   expect_same_steps(small({"ib.velocity_correction=\"smoothing\""}), 4, 1);
+  expect_same_steps(small({"ib.velocity_correction=\"full\""}), 4, 1);
+  expect_same_steps(small({"ib.velocity_correction=\"full\"", "flow.Re=0.001"}), 3, 2);
   expect_same_steps(small({"ib.velocity_correction=\"smoothing\"", "flow.base=\"poiseuille\"", "flow.Re=0.001"}), 4, 1);
 }
 
@@ -131,7 +133,6 @@ TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
     }
   };
   refused({"capsule[0].viscosity_ratio=5.0"}, "capsule[0].viscosity_ratio");
-  refused({"ib.velocity_correction=\"full\""}, "ib.velocity_correction");
   refused({"output.fields_every=10"}, "output.fields_every");
   sim::Simulation s(small({}), 1, std::nullopt, MPI_COMM_WORLD);
   EXPECT_THROW(s.start_from(s.save_state("x"), "another run"), UnsupportedError);

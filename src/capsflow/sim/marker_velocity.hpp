@@ -20,6 +20,16 @@
 
 namespace capsflow::sim {
 
+// The markers' tangential forces P_t F = F - (F.n) n and their g_I, per set, with the views the
+// transfer takes: shared by MarkerVelocity and the MPI slabs' version (sim/slab_coupling.hpp).
+struct TangentialForces {
+  std::vector<std::vector<Vec3>> tangential, g;
+  std::vector<const std::vector<Vec3>*> tangential_sets;
+  std::vector<std::vector<Vec3>*> g_sets;
+  // Sized as `forces` (allocates on the first call only), tangential = P_t F with `normals`.
+  void project(const std::vector<const std::vector<Vec3>*>& forces, const std::vector<std::vector<Vec3>>& normals);
+};
+
 class MarkerVelocity {
  public:
   MarkerVelocity(const fluid::Grid& grid, ib::Kernel kernel, config::VelocityCorrectionChoice choice);
@@ -41,7 +51,7 @@ class MarkerVelocity {
                    const std::vector<std::vector<Vec3>*>& out);
 
   // g_I of the last spread_tangential() [mu shear rate / a], per set.
-  const std::vector<std::vector<Vec3>>& tangential_density() const { return g_; }
+  const std::vector<std::vector<Vec3>>& tangential_density() const { return t_.g; }
 
  private:
   fluid::Grid grid_;
@@ -49,9 +59,7 @@ class MarkerVelocity {
   config::VelocityCorrectionChoice choice_;
   fluid::StaggeredVector sharpened_;  // smoothing and full
   fluid::StaggeredVector tangential_field_;  // full: S (P_t F)
-  std::vector<std::vector<Vec3>> tangential_, g_;
-  std::vector<const std::vector<Vec3>*> tangential_sets_;
-  std::vector<std::vector<Vec3>*> g_sets_;
+  TangentialForces t_;
 };
 
 }  // namespace capsflow::sim

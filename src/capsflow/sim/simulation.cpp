@@ -102,9 +102,11 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   force_errors_.resize(capsules_.size());
   force_sets_.resize(capsules_.size());
   velocity_sets_.resize(capsules_.size());
-  marker_velocity_.emplace(grid_, cfg.ib.kernel, cfg.ib.velocity_correction);
+  // On slabs the correction is sim/slab_coupling.hpp's: no whole-grid buffers here.
+  marker_velocity_.emplace(grid_, cfg.ib.kernel,
+                           comm == MPI_COMM_NULL ? cfg.ib.velocity_correction : config::VelocityCorrectionChoice::none);
   for (const auto& c : capsules_) kink_viscosity_.push_back(ib::kink_viscosity(c.viscosity_ratio));
-  if (marker_velocity_->needs_normals()) {
+  if (cfg.ib.velocity_correction == config::VelocityCorrectionChoice::full) {
     marker_normals_.resize(capsules_.size());
     for (std::size_t c = 0; c < capsules_.size(); ++c) marker_normals_[c].resize(capsules_[c].x.size());
   }
@@ -224,6 +226,11 @@ void Simulation::spread_forces() {
   }
   if (slab_) {
     slab_->spread(*transfer_, marker_sets_, marker_names_, force_sets_, base_.drive_force());
+    if (cfg_.ib.velocity_correction != config::VelocityCorrectionChoice::full) return;
+    for_each_capsule(static_cast<int>(capsules_.size()), [this](int c) {
+      mesh::vertex_normals(capsules_[c].mesh.faces, capsules_[c].x, marker_normals_[c]);
+    });
+    slab_->spread_tangential(*transfer_, marker_normals_, force_sets_);
     return;
   }
   // f = the pressure gradient as a body force (0 in shear) + the membranes' force, set and spread
@@ -306,6 +313,7 @@ void Simulation::interpolate_velocities() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) velocity_sets_[c] = &capsules_[c].U;
   if (slab_) {
     slab_->interpolate(*transfer_, velocity_sets_, base_);
+    slab_->add_kink_terms(marker_normals_, kink_viscosity_, velocity_sets_);
     return;
   }
   marker_velocity_->interpolate(*transfer_, flow().u, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), marker_normals_,

@@ -8,6 +8,8 @@
 #include "capsflow/core/mpi_session.hpp"
 #include "capsflow/fluid/operators.hpp"
 #include "capsflow/ib/kernels.hpp"
+#include "capsflow/ib/velocity_correction.hpp"
+#include "capsflow/sim/capsule_loop.hpp"
 
 namespace capsflow::sim {
 namespace {
@@ -22,7 +24,6 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
   for (std::size_t c = 0; c < cfg.capsules.size(); ++c)
     if (cfg.capsules[c].viscosity_ratio != 1.0)
       refuse("capsule[" + std::to_string(c) + "].viscosity_ratio = " + std::to_string(cfg.capsules[c].viscosity_ratio));
-  if (cfg.ib.velocity_correction == config::VelocityCorrectionChoice::full) refuse("ib.velocity_correction = \"full\"");
   if (cfg.flow.drive == config::DriveChoice::flow_rate) refuse("flow.drive = \"flow_rate\"");
   if (cfg.output.fields_every > 0) refuse("output.fields_every = " + std::to_string(cfg.output.fields_every) + " (fluid snapshots)");
   // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
@@ -42,8 +43,10 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
                            MPI_Comm comm, int threads, fluid::Planning planning, double dt, double implicitness)
     : grid_(grid),
       comm_(supported_on_slabs(cfg, comm)),
-      smoothing_(cfg.ib.velocity_correction == config::VelocityCorrectionChoice::smoothing),
-      second_moment_(ib::kernel_spec(cfg.ib.kernel).second_moment) {
+      smoothing_(cfg.ib.velocity_correction != config::VelocityCorrectionChoice::none),
+      full_(cfg.ib.velocity_correction == config::VelocityCorrectionChoice::full),
+      kernel_(ib::kernel_spec(cfg.ib.kernel)),
+      second_moment_(kernel_.second_moment) {
   if (cfg.flow.Re > 0) {
     ns_ = std::make_unique<fluid::SlabNavierStokes>(grid, cfg.flow.Re, dt, comm, threads, planning, implicitness, base);
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
@@ -60,6 +63,7 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
   }
   const fluid::Slab& s = slab();
   force_ = fluid::slab_vector(grid, s);
+  if (full_) tangential_field_ = fluid::slab_vector(grid, s);
   const int halo = static_cast<int>(std::ceil(ib::support_half_width(cfg.ib.kernel))) + 1;
   const fluid::Location at[3] = {fluid::Location::x_face, fluid::Location::y_face, fluid::Location::z_face};
   for (int d = 0; d < 3; ++d) halo_[d].emplace(grid, s, comm, at[d], halo, halo);
@@ -150,6 +154,32 @@ void SlabCoupling::refresh_top_face() {
   else stokes_->exchange_top_face(flow_.u);
 }
 
+void SlabCoupling::spread_tangential(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>>& normals,
+                                     const std::vector<const std::vector<Vec3>*>& forces) {
+  if (!full_) return;
+  tangential_.project(forces, normals);
+  // S (P_t F) on this rank's levels from zero (the spreading windows of spread() still hold).
+  auto& t = tangential_field_;
+  const std::array<double, 3> zero{0.0, 0.0, 0.0};
+  transfer.spread(tangential_.tangential_sets, {t.x.data(), t.y.data(), t.z.data()}, &zero);
+  const double start = MPI_Wtime();
+  halo_[0]->fill(t.x, tangential_ghosted_[0]);
+  halo_[1]->fill(t.y, tangential_ghosted_[1]);
+  halo_[2]->fill(t.z, tangential_ghosted_[2]);
+  transfer_seconds_ += MPI_Wtime() - start;
+  interpolate_owned(transfer, {tangential_ghosted_[0].data(), tangential_ghosted_[1].data(), tangential_ghosted_[2].data()},
+                    halo_windows(), tangential_.g_sets);
+}
+
+void SlabCoupling::add_kink_terms(const std::vector<std::vector<Vec3>>& normals, const std::vector<double>& kink_viscosity,
+                                  const std::vector<std::vector<Vec3>*>& velocities) const {
+  if (!full_) return;
+  const std::array<double, 3> spacing{grid_.hx, grid_.hy, grid_.hz};
+  for_each_capsule(static_cast<int>(velocities.size()), [&](int c) {  // as MarkerVelocity::interpolate
+    ib::add_kink_term(kernel_.kink_coefficient, spacing, kink_viscosity[c], normals[c], tangential_.g[c], *velocities[c]);
+  });
+}
+
 void SlabCoupling::solve(const fluid::BaseFlow& base) {
   if (ns_) ns_->step(force_);
   else stokes_->solve(force_, flow_, base);
@@ -163,11 +193,6 @@ void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::ve
   halo_[1]->fill(u.y, ghosted_[1]);
   halo_[2]->fill(u.z, ghosted_[2]);
   transfer_seconds_ += MPI_Wtime() - start;
-  // Markers of other ranks: -0.0, the identity of the sum below.
-  std::size_t m = 0;
-  for (auto* set : out)
-    for (Vec3& U : *set)
-      if (mine_[m++] == 0) U = Vec3{-0.0, -0.0, -0.0};
   // ib.velocity_correction = "smoothing": J of the sharpened field (sim/marker_velocity.hpp), on the
   // halo's levels whose neighbours it holds (two levels around the slab: what the kernels read).
   std::array<const double*, 3> read{ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()};
@@ -183,6 +208,17 @@ void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::ve
       windows[d] = {valid.begin - (d == 1 ? 1 : 0), valid.end - valid.begin};  // the y-faces' lattice: level j = face j + 1
     }
   }
+  interpolate_owned(transfer, read, windows, out);
+}
+
+void SlabCoupling::interpolate_owned(const ib::MarkerTransfer& transfer, const std::array<const double*, 3>& read,
+                                     const std::array<ib::LevelWindow, 3>& windows,
+                                     const std::vector<std::vector<Vec3>*>& out) {
+  // Markers of other ranks: -0.0, the identity of the sum below.
+  std::size_t m = 0;
+  for (auto* set : out)
+    for (Vec3& U : *set)
+      if (mine_[m++] == 0) U = Vec3{-0.0, -0.0, -0.0};
   // A kernel that reaches past the halo is an error on every rank, not a hang in the reduction.
   std::string reached_out;
   try {

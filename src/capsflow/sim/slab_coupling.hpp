@@ -18,10 +18,10 @@
 // plans are the same (solver.fft_planning = "estimate"; measure may pick other plans per process).
 //
 // The fluid is Stokes (flow.Re = 0, fluid::SlabStokesSolver) or Navier-Stokes (fluid::SlabNavierStokes).
-// The velocity correction none or smoothing (the sharpened field on the halo's levels).
+// Every velocity correction: smoothing (the sharpened field on the halo's levels) and full (the
+// tangential forces spread, their halo, g_I interpolated by the owners and reduced).
 // Not on slabs yet (UnsupportedError naming the key, before anything is allocated): a viscosity
-// contrast (viscosity_ratio != 1), ib.velocity_correction = "full", flow.drive = "flow_rate",
-// fluid snapshots. Memory: the capsules and the marker weights are on every rank.
+// contrast (viscosity_ratio != 1), flow.drive = "flow_rate", fluid snapshots. Memory: the capsules and the marker weights are on every rank.
 #include <mpi.h>
 
 #include <array>
@@ -38,7 +38,9 @@
 #include "capsflow/fluid/slab_halo.hpp"
 #include "capsflow/fluid/slab_navier_stokes.hpp"
 #include "capsflow/fluid/slab_stokes.hpp"
+#include "capsflow/ib/kernels.hpp"
 #include "capsflow/ib/marker_transfer.hpp"
+#include "capsflow/sim/marker_velocity.hpp"
 #include "capsflow/io/checkpoint.hpp"
 
 namespace capsflow::sim {
@@ -69,6 +71,15 @@ class SlabCoupling {
               const std::vector<std::string>& names, const std::vector<const std::vector<Vec3>*>& forces,
               const std::array<double, 3>& drive);
   void solve(const fluid::BaseFlow& base);
+  // ib.velocity_correction = "full": g_I = J S (P_t F)(X_I) at every marker on every rank, from the
+  // markers' tangential forces spread onto this rank's levels, the halo and the owners'
+  // interpolation, as in spread() and interpolate() (sim/marker_velocity.hpp). Collective.
+  void spread_tangential(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>>& normals,
+                         const std::vector<const std::vector<Vec3>*>& forces);
+  // "full": U_I += the kink term from g_I (ib::add_kink_term), on every rank alike; else nothing.
+  void add_kink_terms(const std::vector<std::vector<Vec3>>& normals, const std::vector<double>& kink_viscosity,
+                      const std::vector<std::vector<Vec3>*>& velocities) const;
+
   // Every marker's velocity on every rank, at the markers of the last spread. Collective.
   void interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out,
                    const fluid::BaseFlow& base);
@@ -96,6 +107,10 @@ class SlabCoupling {
  private:
   std::array<ib::LevelWindow, 3> own_windows() const;
   std::array<ib::LevelWindow, 3> halo_windows() const;
+  // Each marker's value interpolated by its owner from `read` (rows per `windows`), on every rank:
+  // the halo check and the reduction of interpolate().
+  void interpolate_owned(const ib::MarkerTransfer& transfer, const std::array<const double*, 3>& read,
+                         const std::array<ib::LevelWindow, 3>& windows, const std::vector<std::vector<Vec3>*>& out);
 
   fluid::Grid grid_;
   MPI_Comm comm_;
@@ -105,7 +120,12 @@ class SlabCoupling {
   fluid::FlowField flow_;                          // Stokes flow's
   std::array<std::optional<fluid::SlabHalo>, 3> halo_;  // of u, v, w
   std::array<fluid::RealArray, 3> ghosted_, sharpened_;
-  bool smoothing_;         // ib.velocity_correction = "smoothing"
+  bool smoothing_;         // ib.velocity_correction = "smoothing" (or "full", which includes it)
+  bool full_;              // ib.velocity_correction = "full"
+  ib::KernelSpec kernel_;
+  fluid::StaggeredVector tangential_field_;            // "full": S (P_t F) on this rank's levels
+  std::array<fluid::RealArray, 3> tangential_ghosted_;
+  TangentialForces tangential_;                       // "full": per set P_t F and g_I
   double second_moment_;   // the kernel's beta (ib/kernels.hpp)
   std::vector<char> mine_;       // per marker: this rank interpolates it
   std::vector<double> sum_;      // every marker's velocity, for the reduction
