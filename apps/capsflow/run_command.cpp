@@ -388,7 +388,7 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
     if (o.rfind("time.t_end=", 0) != 0)
       throw ConfigError(fmt::format("--set {}: only time.t_end can change when resuming (to extend the run)", o));
   const config::Config cfg = config::build(config::load_file(dir.file("config.toml"), overrides));
-  const io::CheckpointRead ck = io::read_latest_checkpoint(dir.path());
+  io::CheckpointRead ck = io::read_latest_checkpoint(dir.path());
   // A run directory of an earlier capsflow lacks the keys added since: its checkpoint carries the
   // fingerprint of the values its config.toml gives, and the new keys take their defaults.
   const bool earlier = ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint() &&
@@ -416,11 +416,13 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   sim::Simulation s(cfg, threads, dt, run_communicator(), sim::RankRole::leader);
   log_ranks(log, s, threads);
   s.restore_state(ck.checkpoint);
+  const long resumed_step = ck.checkpoint.step;
+  ck.checkpoint = io::Checkpoint{};  // its fields are whole grids: not kept through the run
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
   CapsuleRunResult last;
   last.steps = s.steps();
   last.t = s.time();
-  last.checkpoint_step = ck.checkpoint.step;
+  last.checkpoint_step = resumed_step;
   int stopped = 0;
   try {
     const StopSignals stop_signals;

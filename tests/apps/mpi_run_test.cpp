@@ -92,16 +92,22 @@ TEST_F(MpiRun, ARunOfOneProcessResumesOnTwoRanksAsIfNeverStopped) {
   EXPECT_EQ(read(dir / "straight" / "fluid.csv"), read(dir / "parts" / "fluid.csv"));
 }
 
-// A checkpoint written on 3 ranks resumes on 2 as the run that never stopped.
+// A checkpoint written on 3 ranks resumes on 2 as the run that never stopped, in Stokes flow and in
+// Navier-Stokes flow (the advection history scattered to its owners).
 TEST_F(MpiRun, ACheckpointOfThreeRanksResumesOnTwo) {
-  const Result straight = alone("run --out " + (dir / "straight").string() + " " + kCase + "--set time.t_end=1.0");
-  ASSERT_EQ(straight.code, 0) << straight.output;
-  const Result half = on_ranks(3, "run --out " + (dir / "parts").string() + " " + kCase + "--set time.t_end=0.5");
-  ASSERT_EQ(half.code, 0) << half.output;
-  const Result rest = on_ranks(2, "resume " + (dir / "parts").string() + " --no-plots --set time.t_end=1.0");
-  ASSERT_EQ(rest.code, 0) << rest.output;
-  EXPECT_EQ(read(dir / "straight" / "capsules.csv"), read(dir / "parts" / "capsules.csv"));
-  EXPECT_EQ(read(dir / "straight" / "fluid.csv"), read(dir / "parts" / "fluid.csv"));
+  for (const std::string re : {"0.0", "0.001"}) {
+    SCOPED_TRACE("flow.Re = " + re);
+    const std::string flow = kCase + "--set flow.Re=" + re + " ";
+    const fs::path straight = dir / ("straight" + re), parts = dir / ("parts" + re);
+    const Result whole = alone("run --out " + straight.string() + " " + flow + "--set time.t_end=1.0");
+    ASSERT_EQ(whole.code, 0) << whole.output;
+    const Result half = on_ranks(3, "run --out " + parts.string() + " " + flow + "--set time.t_end=0.5");
+    ASSERT_EQ(half.code, 0) << half.output;
+    const Result rest = on_ranks(2, "resume " + parts.string() + " --no-plots --set time.t_end=1.0");
+    ASSERT_EQ(rest.code, 0) << rest.output;
+    EXPECT_EQ(read(straight / "capsules.csv"), read(parts / "capsules.csv"));
+    EXPECT_EQ(read(straight / "fluid.csv"), read(parts / "fluid.csv"));
+  }
 }
 
 TEST_F(MpiRun, WhatRanksDoNotDoYetIsRefusedBeforeARunDirectoryExists) {

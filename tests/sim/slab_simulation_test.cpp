@@ -123,6 +123,25 @@ TEST(SlabSimulation, CheckpointsAreTheWholeGridsAndResumeOnAnyNumberOfRanks) {
   }
 }
 
+// The in-memory state for retries holds each rank's own slab: a retry from it (Navier-Stokes, its
+// advection history included) goes on as on the whole grid.
+TEST(SlabSimulation, ARetryFromTheStateInMemoryGoesOnAsOnTheWholeGrid) {
+  const config::Config cfg = small({"flow.Re=0.001"});
+  sim::Simulation whole(cfg, 1);
+  sim::Simulation slabs(cfg, 1, std::nullopt, MPI_COMM_WORLD);
+  for (int n = 0; n < 2; ++n) whole.step(), slabs.step();
+  io::Checkpoint whole_spare, slab_spare;
+  whole.save_state_into(whole_spare, "x");
+  slabs.save_state_into(slab_spare, "x");
+  for (int n = 0; n < 2; ++n) whole.step(), slabs.step();
+  ASSERT_TRUE(whole.retry_finer(whole_spare));
+  ASSERT_TRUE(slabs.retry_finer(slab_spare));
+  EXPECT_EQ(slabs.substeps(), whole.substeps());
+  for (int n = 0; n < 3; ++n) whole.step(), slabs.step();
+  expect_same_positions(whole, slabs, "after a retry");
+  EXPECT_EQ(fluid::fluid_csv_row(whole.fluid_diagnostics()), fluid::fluid_csv_row(slabs.fluid_diagnostics()));
+}
+
 TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
   auto refused = [](const std::vector<std::string>& o, const std::string& key) {
     try {

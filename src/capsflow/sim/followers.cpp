@@ -142,6 +142,8 @@ bool follow_one(MPI_Comm comm, int& exit_code) {
       }
     } catch (const NumericalError&) {
       // An unstable step, the same on rank 0 (the same bits): it decides what follows.
+    } catch (const IoError&) {
+      // A checkpoint that does not fit, found on every rank at once (share_fields): rank 0 reports it.
     } catch (const std::exception& e) {
       abort_job(comm, e);
     }

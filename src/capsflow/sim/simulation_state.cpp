@@ -52,8 +52,8 @@ io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
   return c;
 }
 
-// On slabs the in-memory state for retries leaves the flow out: the Stokes flow is recomputed in
-// every step, and gathering the whole fields on rank 0 at every output would cost a whole grid there.
+// On slabs the in-memory state for retries keeps each rank's own slab of the flow (and of the
+// advection history): gathering the whole fields on rank 0 at every output would cost a whole grid there.
 void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerprint) const {
   command(Command::save_spare);
   save_state_impl(c, fingerprint, !slab_);

@@ -130,9 +130,18 @@ void SlabCoupling::share_fields(const io::Checkpoint* whole, io::Checkpoint& lig
     auto& [name, values] = light.arrays[a];
     const auto l = field_location(name);
     if (!l) continue;
-    int present = whole != nullptr && !whole->arrays.at(a).second.empty() ? 1 : 0;
+    // 1: rank 0 has the whole field, 0: none (left as it is), -1: a field of another size (an
+    // IoError on every rank, before anything is scattered).
+    int present = 0;
+    if (whole != nullptr && !whole->arrays.at(a).second.empty())
+      present = whole->arrays[a].second.size() == grid_.size(*l) ? 1 : -1;
     mpi_check(MPI_Bcast(&present, 1, MPI_INT, 0, comm_), "MPI_Bcast (checkpoint field)");
     if (present == 0) continue;
+    if (present < 0) {
+      MPI_Type_free(&plane);
+      throw IoError("checkpoint array " + name + " does not hold a whole field of this grid (" +
+                    std::to_string(grid_.size(*l)) + " values)");
+    }
     // Each rank's own levels: its cells', the top wall's y-face with the rank whose cells reach it.
     std::vector<int> counts(static_cast<std::size_t>(s.ranks)), offsets(static_cast<std::size_t>(s.ranks));
     for (int q = 0; q < s.ranks; ++q) {
@@ -141,9 +150,11 @@ void SlabCoupling::share_fields(const io::Checkpoint* whole, io::Checkpoint& lig
       counts[q] = cells.end - cells.begin + (top ? 1 : 0);
       offsets[q] = cells.begin;
     }
-    values.resize(static_cast<std::size_t>(counts[s.rank]) * grid_.plane());
-    const double* from = whole != nullptr ? whole->arrays[a].second.data() : nullptr;
-    mpi_check(MPI_Scatterv(from, counts.data(), offsets.data(), plane, values.data(), counts[s.rank], plane, 0, comm_),
+    const bool root = whole != nullptr;  // rank 0 restores from the whole array itself
+    if (!root) values.resize(static_cast<std::size_t>(counts[s.rank]) * grid_.plane());
+    const double* from = root ? whole->arrays[a].second.data() : nullptr;
+    mpi_check(MPI_Scatterv(from, counts.data(), offsets.data(), plane, root ? MPI_IN_PLACE : values.data(), counts[s.rank],
+                           plane, 0, comm_),
               "MPI_Scatterv (checkpoint field)");
   }
   MPI_Type_free(&plane);

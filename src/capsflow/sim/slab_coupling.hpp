@@ -85,8 +85,9 @@ class SlabCoupling {
                    const fluid::BaseFlow& base);
 
   // A field of the flow (or of the Navier-Stokes advection history) from a checkpoint's array: the
-  // whole field (this rank's levels of it), this rank's slab part (the in-memory state for
-  // retries), or nothing (left as it is). IoError naming the array for other sizes.
+  // whole field (this rank's levels of it), this rank's slab (the in-memory state for retries), its
+  // own levels (what share_fields scattered; the top y-face copy then comes from refresh_top_face),
+  // or nothing (left as it is). IoError naming the array for other sizes.
   static void restore_part(const fluid::Grid& g, const fluid::Slab& s, fluid::Location l, const std::vector<double>& from,
                            fluid::RealArray& into, const std::string& name);
   // After the flow's own levels were restored: the top y-face copied from the next rank. Collective.
