@@ -169,7 +169,7 @@ TEST(SlabStokes, GridsThatCannotBeSplitAreRefusedWithTheirSizes) {
     SlabStokesSolver solver(g, {0.0, 1.0}, MPI_COMM_WORLD, 1, Planning::estimate);
     ADD_FAILURE() << "a grid of 2 levels was split into " << P << " slabs";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("grid.ny"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("grid.cells[1]"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("has 2"), std::string::npos) << e.what();
   }
 }

@@ -11,7 +11,7 @@ namespace {
 
 // sum over the plane at level j of f(a[q]).
 template <class F>
-std::vector<double> level_sums(const Grid& g, const RealArray& a, int levels, F f) {
+std::vector<double> sums_per_level(const Grid& g, const RealArray& a, int levels, F f) {
   std::vector<double> s(levels, 0.0);
 #pragma omp parallel for schedule(static) if (g.plane() * static_cast<std::size_t>(levels) >= 32768)
   for (int j = 0; j < levels; ++j) {
@@ -40,8 +40,8 @@ double plane_mean(const Grid& g, const RealArray& a, int j) {
 
 double kinetic_energy(const Grid& g, const StaggeredVector& u) {
   auto sq = [](double v) { return v * v; };
-  const double s = total(level_sums(g, u.x, g.ny, sq)) + total(level_sums(g, u.y, g.ny + 1, sq)) +
-                   total(level_sums(g, u.z, g.ny, sq));
+  const double s = total(sums_per_level(g, u.x, g.ny, sq)) + total(sums_per_level(g, u.y, g.ny + 1, sq)) +
+                   total(sums_per_level(g, u.z, g.ny, sq));
   return 0.5 * s * g.hx * g.hy * g.hz;
 }
 
@@ -53,7 +53,7 @@ double wall_shear_top(const Grid& g, const StaggeredVector& u, const BaseFlow& b
   return mu_wall * 2 * (base.u_top(g.ly) - plane_mean(g, u.x, g.ny - 1)) / g.hy;
 }
 
-// Per level, then the levels in order (the order level_sums and total give); no allocation, so
+// Per level, then the levels in order (the order sums_per_level and total give); no allocation, so
 // the flow-rate control (flow_rate_control.cpp) calls it in the step.
 double flow_rate(const Grid& g, const StaggeredVector& u) {
   double s = 0;
@@ -66,16 +66,31 @@ double flow_rate(const Grid& g, const StaggeredVector& u) {
   return s / static_cast<double>(g.plane()) * g.hy;
 }
 
-FluidDiagnostics diagnose(const Grid& g, const FlowField& f, const BaseFlow& base, double t) {
+LevelSums level_sums(const Grid& g, const StaggeredVector& u, int centre_levels, int face_levels) {
+  auto sq = [](double v) { return v * v; };
+  auto same = [](double v) { return v; };
+  return {sums_per_level(g, u.x, centre_levels, same), sums_per_level(g, u.x, centre_levels, sq),
+          sums_per_level(g, u.y, face_levels, sq), sums_per_level(g, u.z, centre_levels, sq)};
+}
+
+// The same expressions as kinetic_energy, wall_shear_* (mu_wall = 1) and flow_rate, from the sums:
+// a level's sum is plane_mean's times the plane, and the levels are added in order, so the values
+// are bitwise theirs.
+FluidDiagnostics diagnose_from(const Grid& g, const LevelSums& s, double max_divergence, const BaseFlow& base, double t) {
+  const double plane = static_cast<double>(g.plane());
   FluidDiagnostics d;
   d.t = t;
-  d.kinetic_energy = kinetic_energy(g, f.u);
-  d.wall_shear_top = wall_shear_top(g, f.u, base);
-  d.wall_shear_bottom = wall_shear_bottom(g, f.u, base);
-  d.flow_rate = flow_rate(g, f.u);
-  d.max_divergence = max_abs_divergence(g, f.u);
+  d.kinetic_energy = 0.5 * (total(s.u2) + total(s.v2) + total(s.w2)) * g.hx * g.hy * g.hz;
+  d.wall_shear_top = 1.0 * 2 * (base.u_top(g.ly) - s.u.back() / plane) / g.hy;
+  d.wall_shear_bottom = 1.0 * 2 * (s.u.front() / plane - base.u_bottom(g.ly)) / g.hy;
+  d.flow_rate = total(s.u) / plane * g.hy;
+  d.max_divergence = max_divergence;
   d.pressure_gradient = base.drive;
   return d;
+}
+
+FluidDiagnostics diagnose(const Grid& g, const FlowField& f, const BaseFlow& base, double t) {
+  return diagnose_from(g, level_sums(g, f.u, g.ny, g.ny + 1), max_abs_divergence(g, f.u), base, t);
 }
 
 std::string fluid_csv_header() {

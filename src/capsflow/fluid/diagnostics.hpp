@@ -31,6 +31,16 @@ struct FluidDiagnostics {
   double pressure_gradient = 0;  // -dp/dx driving the flow (the base flow's, or the held flow rate's)
 };
 FluidDiagnostics diagnose(const Grid& g, const FlowField& f, const BaseFlow& base, double t);
+
+// The plane sums diagnose() is made of, one per y-level in level order: of u and u^2 on the x-faces,
+// v^2 on the y-faces, w^2 on the z-faces. Of the first `centre_levels` levels of u and w and the first
+// `face_levels` of v: a whole field's Ny and Ny + 1, or an MPI slab's own (slab_diagnostics.hpp).
+struct LevelSums {
+  std::vector<double> u, u2, v2, w2;
+};
+LevelSums level_sums(const Grid& g, const StaggeredVector& u, int centre_levels, int face_levels);
+// diagnose() from the whole field's level sums and its largest |divergence|.
+FluidDiagnostics diagnose_from(const Grid& g, const LevelSums& s, double max_divergence, const BaseFlow& base, double t);
 // The columns of fluid.csv: t, kinetic_energy, wall_shear_top, wall_shear_bottom, flow_rate, max_divergence,
 // pressure_gradient.
 std::string fluid_csv_header();

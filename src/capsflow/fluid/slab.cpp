@@ -8,17 +8,22 @@
 
 namespace capsflow::fluid {
 
+void Slab::check_split(int ny, std::size_t modes, int ranks) {
+  if (ny < ranks)
+    throw ConfigError("the fluid cannot be split into " + std::to_string(ranks) + " slabs of y-levels: the grid has " +
+                      std::to_string(ny) + " cells in y (grid.cells[1]); run on at most " + std::to_string(ny) +
+                      " ranks, or give it more cells in y");
+  if (modes < static_cast<std::size_t>(ranks))
+    throw ConfigError("the fluid's " + std::to_string(modes) + " x-z Fourier modes cannot be shared by " +
+                      std::to_string(ranks) + " ranks");
+}
+
 Slab Slab::of(const Grid& grid, MPI_Comm comm) {
   Slab s;
   s.ranks = mpi_size(comm);
   s.rank = mpi_rank(comm);
   const std::size_t modes = static_cast<std::size_t>(grid.nx) * (grid.nz / 2 + 1);
-  if (grid.ny < s.ranks)
-    throw ConfigError("the fluid cannot be split into " + std::to_string(s.ranks) + " slabs of y-levels: the grid has " +
-                      std::to_string(grid.ny) + " (grid.ny); run on at most " + std::to_string(grid.ny) + " ranks");
-  if (modes < static_cast<std::size_t>(s.ranks))
-    throw ConfigError("the fluid's " + std::to_string(modes) + " x-z Fourier modes cannot be shared by " +
-                      std::to_string(s.ranks) + " ranks");
+  check_split(grid.ny, modes, s.ranks);
   s.level_block = (grid.ny + s.ranks - 1) / s.ranks;
   s.mode_block = (modes + s.ranks - 1) / s.ranks;
   const ItemRange levels = s.levels_of(grid, s.rank);
@@ -64,6 +69,15 @@ FlowField slab_flow(const Grid& g, const Slab& s) {
   f.u = slab_vector(g, s);
   f.p.assign(s.size(g, Location::centre), 0.0);
   return f;
+}
+
+void set_laminar(const Grid& g, const Slab& s, const BaseFlow& base, FlowField& f) {
+  for (int l = 0; l < s.nj; ++l)
+    std::fill_n(f.u.x.begin() + static_cast<std::ptrdiff_t>(l * g.plane()), g.plane(),
+                base.laminar_on_grid(g, g.y(Location::x_face, s.j0 + l)));
+  std::fill(f.u.y.begin(), f.u.y.end(), 0.0);
+  std::fill(f.u.z.begin(), f.u.z.end(), 0.0);
+  std::fill(f.p.begin(), f.p.end(), 0.0);
 }
 
 void copy_slab_from_whole(const Grid& g, const Slab& s, Location l, const RealArray& whole, RealArray& part) {

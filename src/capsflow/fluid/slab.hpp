@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "capsflow/core/thread_share.hpp"
+#include "capsflow/fluid/base_flow.hpp"
 #include "capsflow/fluid/grid.hpp"
 
 namespace capsflow::fluid {
@@ -29,9 +30,11 @@ struct Slab {
   int level_block = 0;         // levels per rank (the last ranks may hold fewer)
   std::size_t mode_block = 0;  // modes per rank (likewise)
 
-  // The slab of this rank of `comm`. Throws ConfigError, naming the sizes, when the grid cannot be
-  // split: fewer cell levels Ny than ranks, or fewer x-z modes than ranks. Collective.
+  // The slab of this rank of `comm`. Throws ConfigError as check_split does. Collective.
   static Slab of(const Grid& grid, MPI_Comm comm);
+  // ConfigError, naming the sizes, when a grid of ny cells in y and `modes` x-z modes cannot be
+  // split over `ranks`: fewer cells in y, or fewer modes, than ranks.
+  static void check_split(int ny, std::size_t modes, int ranks);
 
   // Levels of a slab field at location l: nj, and nj + 1 for y-faces (none on an empty rank).
   int levels(Location l) const { return l == Location::y_face && nj > 0 ? nj + 1 : nj; }
@@ -57,6 +60,10 @@ FlowField slab_flow(const Grid& g, const Slab& s);
 // gathering an output on one rank).
 void copy_slab_from_whole(const Grid& g, const Slab& s, Location l, const RealArray& whole, RealArray& part);
 void copy_slab_to_whole(const Grid& g, const Slab& s, Location l, const RealArray& part, RealArray& whole);
+
+// The base flow's laminar profile on this rank's levels, as fluid::set_laminar on the whole grid
+// (u = u0_h(y), v = w = p = 0).
+void set_laminar(const Grid& g, const Slab& s, const BaseFlow& base, FlowField& f);
 
 // Rank `root` gets in `whole` (resized) the whole field of which the ranks pass their slab parts:
 // each rank's own levels, its cells', and for y-faces the top wall's with the rank whose cells reach

@@ -29,6 +29,7 @@ SlabHalo::SlabHalo(const Grid& grid, const Slab& slab, MPI_Comm comm, Location l
     const ItemRange own = owned(q);
     need_[q] = own.begin == own.end ? own : ItemRange{std::max(0, own.begin - below), std::min(all, own.end + above)};
   }
+  requests_.reserve(2 * static_cast<std::size_t>(slab.ranks));
 }
 
 ItemRange SlabHalo::owned(int q) const {
@@ -46,8 +47,8 @@ void SlabHalo::fill(const RealArray& slab_field, RealArray& ghosted) const {
   // A slab field's level l is the whole field's level j0 + l.
   auto in_slab = [&](int level) { return slab_field.data() + static_cast<std::size_t>(level - slab_.j0) * plane; };
   auto in_ghosted = [&](int level) { return ghosted.data() + static_cast<std::size_t>(level - need.begin) * plane; };
-  std::vector<MPI_Request> requests;
-  requests.reserve(2 * static_cast<std::size_t>(slab_.ranks));
+  std::vector<MPI_Request>& requests = requests_;
+  requests.clear();
   for (int q = 0; q < slab_.ranks; ++q) {
     if (q == me) continue;
     const ItemRange from_q = overlap(owned(q), need);

@@ -39,6 +39,7 @@ class SlabHalo {
   MPI_Comm comm_;
   Location location_;
   std::vector<ItemRange> need_;  // per rank: the levels its ghosted field holds
+  mutable std::vector<MPI_Request> requests_;  // room for one send and one receive per rank: fill() allocates nothing
 };
 
 }  // namespace capsflow::fluid

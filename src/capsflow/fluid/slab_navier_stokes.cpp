@@ -24,14 +24,7 @@ SlabNavierStokes::SlabNavierStokes(const Grid& grid, double re, double dt, MPI_C
 }
 
 void SlabNavierStokes::set_laminar() {
-  const Slab& s = stokes_.slab();
-  for (int l = 0; l < s.nj; ++l) {
-    const double u = base_.laminar_on_grid(grid_, grid_.y(Location::x_face, s.j0 + l));
-    std::fill_n(flow_.u.x.begin() + static_cast<std::ptrdiff_t>(l * grid_.plane()), grid_.plane(), u);
-  }
-  std::fill(flow_.u.y.begin(), flow_.u.y.end(), 0.0);
-  std::fill(flow_.u.z.begin(), flow_.u.z.end(), 0.0);
-  std::fill(flow_.p.begin(), flow_.p.end(), 0.0);
+  fluid::set_laminar(grid_, stokes_.slab(), base_, flow_);
   has_prev_ = false;
   t_ = 0;
   steps_ = 0;

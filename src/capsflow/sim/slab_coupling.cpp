@@ -28,10 +28,8 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
   if (cfg.output.fields_every > 0) refuse("output.fields_every = " + std::to_string(cfg.output.fields_every) + " (fluid snapshots)");
   // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
   const auto& n = cfg.grid.cells;
-  if (n[1] < ranks)
-    throw ConfigError("grid.cells = [" + std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " + std::to_string(n[2]) +
-                      "] cannot be split into " + std::to_string(ranks) + " slabs of y-levels: at most " +
-                      std::to_string(n[1]) + " ranks (or more cells in y)");
+  fluid::Slab::check_split(static_cast<int>(n[1]), static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[2] / 2 + 1),
+                           ranks);
   return comm;
 }
 
@@ -53,13 +51,7 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
   } else {
     stokes_.emplace(grid, fluid::StokesCoefficients{0.0, 1.0}, comm, threads, planning);
     flow_ = fluid::slab_flow(grid, stokes_->slab());
-    // The laminar flow on this rank's levels, as fluid::set_laminar gives it on the whole grid.
-    const fluid::Slab& s = stokes_->slab();
-    for (int l = 0; l < s.nj; ++l) {
-      const double u = base.laminar_on_grid(grid, grid.y(fluid::Location::x_face, s.j0 + l));
-      std::fill(flow_.u.x.begin() + static_cast<std::ptrdiff_t>(l * grid.plane()),
-                flow_.u.x.begin() + static_cast<std::ptrdiff_t>((l + 1) * grid.plane()), u);
-    }
+    fluid::set_laminar(grid, stokes_->slab(), base, flow_);  // the flow before the first solve
   }
   const fluid::Slab& s = slab();
   force_ = fluid::slab_vector(grid, s);
