@@ -12,6 +12,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <random>
 #include <string>
 
@@ -145,4 +148,57 @@ TEST(MarkerTransfer, RefusesAMarkerReachingThroughAWallAsSpreadDoes) {
   } catch (const NumericalError& e) {
     EXPECT_EQ(std::string(e.what()), expected);
   }
+}
+
+// A SpreadRecord lets the next locate_and_spread set back only the rows the last one reached.
+// Fields spread with one must be bitwise those of a spread onto freshly filled fields, step after
+// step with markers that move (rows left behind are set back), and whenever the record does not
+// describe the fields: another set_to (also +0 against -0), other arrays, forget(), and a spread
+// stopped by a marker in a wall (the fields were not set, so the record may not be trusted).
+// Catches a reset that leaves last step's force on a row no marker reaches now, a row flag set on
+// the wrong row, and a record trusted for fields it does not describe.
+TEST(MarkerTransfer, ASpreadRecordSetsBackOnlyTheRowsReachedWithTheSameBits) {
+  // A fine lattice and markers in a cluster (|x| < 0.4, |y| < 0.3): most rows are never reached,
+  // and each move leaves the rows of the last step behind.
+  const double Lx = 3.0, Ly = 2.0, Lz = 2.5;
+  const auto L = face_lattices(24, 20, 18, Lx, Ly, Lz);
+  Markers start = markers(Lx, Ly, Lz);
+  for (auto& cap : start.x)
+    for (auto& x : cap) x = {0.25 * x.x, 0.5 * x.y, x.z};
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    MarkerTransfer fresh(L, Kernel::peskin4), kept(L, Kernel::peskin4);
+    Fields with_record(L), other(L);
+    SpreadRecord record;
+    auto expect_fresh = [&](const Markers& m, const std::array<double, 3>& drive, Fields& f, const char* what) {
+      Fields reference(L);
+      for (int d = 0; d < 3; ++d) reference.f[d].assign(reference.f[d].size(), 12345.0);  // anything: it is set
+      fresh.locate_and_spread(pointers(m.x), names, pointers(m.F), reference.data(), drive);
+      kept.locate_and_spread(pointers(m.x), names, pointers(m.F), f.data(), drive, &record);
+      for (int d = 0; d < 3; ++d)
+        for (std::size_t q = 0; q < f.f[d].size(); ++q)
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(f.f[d][q]), std::bit_cast<std::uint64_t>(reference.f[d][q]))
+              << what << ", field " << d << " value " << q << ", " << threads << " threads";
+    };
+    Markers m = start;
+    const std::array<double, 3> drive{0.25, 0.0, -0.5};
+    for (int step = 0; step < 4; ++step) {  // markers moved by more than the kernel's width each time
+      expect_fresh(m, drive, with_record, "moving markers");
+      for (auto& cap : m.x)
+        for (auto& x : cap) x.x = std::fmod(x.x + 0.9 + 1.5 * Lx, Lx) - Lx / 2;
+    }
+    expect_fresh(m, {0.25, -0.0, -0.5}, with_record, "another set_to (-0 for +0)");
+    expect_fresh(m, drive, other, "other arrays");
+    expect_fresh(m, drive, with_record, "back to the first arrays");
+    record.forget();
+    with_record.f[0].assign(with_record.f[0].size(), 7.0);  // written by someone else, then forgotten
+    expect_fresh(m, drive, with_record, "after forget()");
+    Markers wall = m;
+    wall.x[1][3].y = Ly / 2 - 0.05;  // within 2 h of the top wall
+    const std::array<double, 3> drive2{0.5, 0.0, -0.5};  // the stopped spread set nothing to it
+    EXPECT_THROW(kept.locate_and_spread(pointers(wall.x), names, pointers(wall.F), with_record.data(), drive2, &record),
+                 NumericalError);
+    expect_fresh(m, drive2, with_record, "after a spread stopped by a wall");
+  }
+  omp_set_num_threads(1);
 }

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <string>
 
 #include "capsflow/core/error.hpp"
@@ -112,7 +113,8 @@ void MarkerTransfer::locate(const std::vector<const std::vector<Vec3>*>& sets, c
 // lattice): it sets them (when asked) and adds every marker's contribution that falls on them, in
 // (capsule, marker) order.
 void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
-                                  const std::array<double, 3>* set_to) const {
+                                  const std::array<double, 3>* set_to, SpreadRecord* record,
+                                  const std::array<bool, 3>& rows_only) const {
   const int ncap = static_cast<int>(forces.size());
   for (int d = 0; d < 3; ++d) {
     const Lattice& L = lattices_[d];
@@ -122,8 +124,21 @@ void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& f
     const ItemRange own = share_of_this_thread(std::max(0, hi - lo));
     const int j0 = lo + own.begin, j1 = lo + own.end;
     double* field = fields[d];  // row r is lattice level w.first + r
-    if (set_to != nullptr && j0 < j1)
-      std::fill(field + L.index(j0 - w.first, 0, 0), field + L.index(j1 - w.first, 0, 0), (*set_to)[d]);
+    // Rows (level, x) of this thread's levels that the markers reach, when a record keeps them.
+    unsigned char* touched = record != nullptr ? record->touched_[d].data() : nullptr;
+    if (set_to != nullptr && j0 < j1) {
+      const long rows_begin = static_cast<long>(j0 - w.first) * L.x.n, rows_end = static_cast<long>(j1 - w.first) * L.x.n;
+      if (rows_only[d]) {
+        for (long r = rows_begin; r < rows_end; ++r)
+          if (touched[r] != 0) {
+            std::fill(field + r * L.z.n, field + (r + 1) * L.z.n, (*set_to)[d]);
+            touched[r] = 0;
+          }
+      } else {
+        std::fill(field + rows_begin * L.z.n, field + rows_end * L.z.n, (*set_to)[d]);
+        if (touched != nullptr) std::fill(touched + rows_begin, touched + rows_end, 0);
+      }
+    }
     for (int c = 0; c < ncap; ++c) {
       const std::vector<Vec3>& F = *forces[c];
       for (std::size_t i = 0; i < F.size(); ++i) {
@@ -140,6 +155,7 @@ void MarkerTransfer::spread_share(const std::vector<const std::vector<Vec3>*>& f
             const double fy = f * sy.w[b] * sx.w[a];
             double* row = field + L.index(j - w.first, ii, 0);
             for (int k = 0; k < sz.count; ++k) row[sz.node[k]] += fy * sz.w[k];
+            if (touched != nullptr) touched[static_cast<long>(j - w.first) * L.x.n + ii] = 1;
           }
         }
       }
@@ -156,10 +172,33 @@ void MarkerTransfer::spread(const std::vector<const std::vector<Vec3>*>& forces,
 // One region: the weights, a barrier (a level's sum needs every marker's weights), the spread. A
 // marker reaching through a wall stops the spread before it writes outside a field; the error is
 // thrown after the region (an exception may not leave it).
+// Which fields hold what the record says (then only its rows are set back), and the record made
+// ready for this spread: its row flags sized to the windows (once), its description invalid until
+// the spread has completed.
+std::array<bool, 3> MarkerTransfer::prepare(SpreadRecord& record, const std::array<double*, 3>& fields,
+                                            const std::array<double, 3>& set_to) const {
+  std::array<bool, 3> rows_only{};
+  for (int d = 0; d < 3; ++d) {
+    const LevelWindow& w = spread_window_[d];
+    const std::size_t rows = static_cast<std::size_t>(std::max(0, w.count)) * static_cast<std::size_t>(lattices_[d].x.n);
+    rows_only[d] = record.valid_ && record.fields_[d] == fields[d] && record.window_[d].first == w.first &&
+                   record.window_[d].count == w.count && record.value_bits_[d] == std::bit_cast<std::uint64_t>(set_to[d]) &&
+                   record.touched_[d].size() == rows;
+    if (record.touched_[d].size() != rows) record.touched_[d].assign(rows, 0);  // first use, or a new window
+    record.fields_[d] = fields[d];
+    record.window_[d] = w;
+    record.value_bits_[d] = std::bit_cast<std::uint64_t>(set_to[d]);
+  }
+  record.valid_ = false;
+  return rows_only;
+}
+
 void MarkerTransfer::locate_and_spread(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names,
                                        const std::vector<const std::vector<Vec3>*>& forces,
-                                       const std::array<double*, 3>& fields, const std::array<double, 3>& set_to) {
+                                       const std::array<double*, 3>& fields, const std::array<double, 3>& set_to,
+                                       SpreadRecord* record) {
   size_for(sets);
+  const std::array<bool, 3> rows_only = record != nullptr ? prepare(*record, fields, set_to) : std::array<bool, 3>{};
   bool any_outside = false;
 #pragma omp parallel
   {
@@ -171,9 +210,10 @@ void MarkerTransfer::locate_and_spread(const std::vector<const std::vector<Vec3>
     bool stop;
 #pragma omp atomic read
     stop = any_outside;
-    if (!stop) spread_share(forces, fields, &set_to);
+    if (!stop) spread_share(forces, fields, &set_to, record, rows_only);
   }
-  if (any_outside) throw_for_outside(sets, names);
+  if (any_outside) throw_for_outside(sets, names);  // the record stays invalid: the fields were not set
+  if (record != nullptr) record->valid_ = true;
 }
 
 void MarkerTransfer::interpolate(const std::array<const double*, 3>& fields, const std::vector<std::vector<Vec3>*>& out) const {

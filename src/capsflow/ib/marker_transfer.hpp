@@ -16,6 +16,7 @@
 // (capsule, marker) order, each thread owning whole y-levels of each field; so they are also the
 // same for any thread count.
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,26 @@ namespace capsflow::ib {
 struct LevelWindow {
   int first = 0;
   int count = 0;
+};
+
+// What three force fields held after their last locate_and_spread: every level set to one value
+// per field, plus the markers' contributions on the rows (level, x) they reached. Kept by the owner
+// of the fields, beside them, and given to each locate_and_spread onto them: the next spread then
+// sets back only those rows instead of every level of each field (at 64^3 the three whole fields
+// are 6 MB of stores per step, 3.6 % of the built-in case's step; docs/performance.md), with the
+// same bits. The owner promises that nothing else writes the fields between two spreads; forget()
+// after anything that does (the next spread then sets every level again).
+class SpreadRecord {
+ public:
+  void forget() { valid_ = false; }
+
+ private:
+  friend class MarkerTransfer;
+  bool valid_ = false;
+  std::array<std::uint64_t, 3> value_bits_{};          // the values, as bits (+0 and -0 differ)
+  std::array<const double*, 3> fields_{};              // the arrays described
+  std::array<LevelWindow, 3> window_{};                // the rows they hold
+  std::array<std::vector<unsigned char>, 3> touched_;  // per field: rows [level - window.first][x] reached
 };
 
 class MarkerTransfer {
@@ -55,10 +76,12 @@ class MarkerTransfer {
   // locate(sets, names), then spread(forces, fields, &set_to), in one parallel region instead of
   // two. Levels of a field outside its lattice (the wall levels of the y-faces, when fields[1]
   // starts at the first interior face) are not touched, here or in spread(). The same bits as
-  // filling the fields, locate and spread.
+  // filling the fields, locate and spread. With `record` (the fields' own, see SpreadRecord), only
+  // the rows the last spread reached are set back when the fields, their windows and set_to are
+  // those of the record; otherwise every level, as without it.
   void locate_and_spread(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names,
                          const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
-                         const std::array<double, 3>& set_to);
+                         const std::array<double, 3>& set_to, SpreadRecord* record = nullptr);
 
   // U_I[d] = sum_grid fields[d] D_h(x - X_I) h^3, written into out[c][i].
   void interpolate(const std::array<const double*, 3>& fields, const std::vector<std::vector<Vec3>*>& out) const;
@@ -91,8 +114,12 @@ class MarkerTransfer {
   void size_for(const std::vector<const std::vector<Vec3>*>& sets);
   bool locate_share(const std::vector<const std::vector<Vec3>*>& sets);
   void throw_for_outside(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names) const;
+  // With record: rows_only[d] says that field d holds set_to but on the rows the record marks.
   void spread_share(const std::vector<const std::vector<Vec3>*>& forces, const std::array<double*, 3>& fields,
-                    const std::array<double, 3>* set_to) const;
+                    const std::array<double, 3>* set_to, SpreadRecord* record = nullptr,
+                    const std::array<bool, 3>& rows_only = {}) const;
+  std::array<bool, 3> prepare(SpreadRecord& record, const std::array<double*, 3>& fields,
+                              const std::array<double, 3>& set_to) const;
   bool interpolate_markers(const std::array<const double*, 3>& fields, const std::array<LevelWindow, 3>& windows,
                            const std::vector<char>* mine, const std::vector<std::vector<Vec3>*>& out) const;
   const Stencil1D& weights(std::size_t marker, int lattice, int axis) const {

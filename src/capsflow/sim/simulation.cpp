@@ -237,7 +237,8 @@ void Simulation::spread_forces() {
   // in one parallel region. y: the lattice starts at the first interior face; the wall levels of
   // f_.y are 0 from the construction and nothing writes them.
   transfer_->locate_and_spread(marker_sets_, marker_names_, force_sets_,
-                               {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()}, base_.drive_force());
+                               {f_.x.data(), f_.y.data() + grid_.plane(), f_.z.data()}, base_.drive_force(),
+                               &spread_record_);
   if (!marker_velocity_->needs_normals()) return;
   // The kink term's g_I at X^n (sim/marker_velocity.hpp), with the control-mesh normals there.
   for_each_capsule(static_cast<int>(capsules_.size()), [this](int c) {

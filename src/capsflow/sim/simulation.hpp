@@ -229,6 +229,7 @@ class Simulation {
   void restore_state_impl(const io::Checkpoint& c);
   std::unique_ptr<fluid::NavierStokes> ns_;
   fluid::StaggeredVector f_;
+  ib::SpreadRecord spread_record_;  // what f_ holds since the last spread (nothing else writes f_)
   fluid::FlowField stokes_flow_;
   std::unique_ptr<fluid::VariableViscositySolver> variable_stokes_;  // Re = 0 and lambda != 1
   std::unique_ptr<IndicatorBuilder> indicator_;                       // only when lambda != 1

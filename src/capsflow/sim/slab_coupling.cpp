@@ -77,7 +77,8 @@ void SlabCoupling::spread(ib::MarkerTransfer& transfer, const std::vector<const 
                           const std::vector<std::string>& names, const std::vector<const std::vector<Vec3>*>& forces,
                           const std::array<double, 3>& drive) {
   transfer.restrict_spreading_to(own_windows());  // own levels only: not the copy of the face above
-  transfer.locate_and_spread(sets, names, forces, {force_.x.data(), force_.y.data(), force_.z.data()}, drive);
+  transfer.locate_and_spread(sets, names, forces, {force_.x.data(), force_.y.data(), force_.z.data()}, drive,
+                             &spread_record_);
   // The rank that holds a marker's cell interpolates it: its halo holds the kernel's support.
   const fluid::Slab& s = slab();
   mine_.resize(transfer.markers());

@@ -118,6 +118,7 @@ class SlabCoupling {
   std::optional<fluid::SlabStokesSolver> stokes_;  // Stokes flow
   std::unique_ptr<fluid::SlabNavierStokes> ns_;    // or Navier-Stokes
   fluid::StaggeredVector force_;
+  ib::SpreadRecord spread_record_;  // what force_ holds since the last spread (only spreading writes it)
   fluid::FlowField flow_;                          // Stokes flow's
   std::array<std::optional<fluid::SlabHalo>, 3> halo_;  // of u, v, w
   std::array<fluid::RealArray, 3> ghosted_, sharpened_;
