@@ -43,6 +43,7 @@ capsflow_test(test_progress LABEL unit SOURCES io/progress_test.cpp LIBS capsflo
 capsflow_test(test_case_plan LABEL unit SOURCES apps/case_plan_test.cpp LIBS capsflow_app)
 capsflow_test(test_surface_command LABEL unit SOURCES apps/surface_command_test.cpp LIBS capsflow_app)
 capsflow_test(test_cli LABEL integration SOURCES apps/cli_test.cpp LIBS capsflow_app)
+capsflow_test(test_launcher LABEL unit SOURCES apps/launcher_test.cpp LIBS capsflow_app)
 add_dependencies(test_cli capsflow)
 capsflow_test(test_bifurcate_bisection LABEL unit SOURCES apps/bifurcate_bisection_test.cpp LIBS capsflow_app)
 capsflow_test(test_campaign LABEL unit SOURCES apps/campaign_test.cpp LIBS capsflow_app)

@@ -46,8 +46,11 @@ std::string subcommand(int argc, const char* const* argv) {
 }  // namespace
 
 int ranks_from_launcher() {
-  const int open_mpi = positive_or_one(std::getenv("OMPI_COMM_WORLD_SIZE"));
-  return open_mpi > 1 ? open_mpi : positive_or_one(std::getenv("PMI_SIZE"));
+  // mpirun of OpenMPI; MPICH's hydra and srun with PMI-2; srun itself (with PMIx, which sets no
+  // size of its own, only SLURM_STEP_NUM_TASKS tells; sbatch alone sets no SLURM_STEP_*).
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"})
+    if (const int n = positive_or_one(std::getenv(name)); n > 1) return n;
+  return 1;
 }
 
 MPI_Comm run_communicator() { return communicator(); }

@@ -10,8 +10,10 @@
 
 namespace capsflow::app {
 
-// Ranks the launcher started (OpenMPI's OMPI_COMM_WORLD_SIZE, else PMI_SIZE of MPICH and Slurm);
-// 1 when the process was not started by a launcher.
+// Ranks the launcher started (OpenMPI's OMPI_COMM_WORLD_SIZE, else PMI_SIZE of MPICH and of srun
+// with PMI-2, else Slurm's SLURM_STEP_NUM_TASKS of an srun step); 1 when the process was not
+// started by a launcher. A process that a launcher's variables reach but MPI gives one rank (a
+// child of an MPI program) runs as without mpirun.
 int ranks_from_launcher();
 
 // main_cli on P > 1 ranks: MPI initialised, rank 0 dispatches `args` (run or resume only; an

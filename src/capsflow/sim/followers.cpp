@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <stdexcept>
@@ -29,11 +30,26 @@ Command receive_command(MPI_Comm comm) {
   return static_cast<Command>(code);
 }
 
+namespace {
+
+// MPI_Bcast of n elements of `type` (`bytes` each) in pieces of at most 2^30, so that no count
+// overflows MPI's int however large an array grows.
+void broadcast_elements(MPI_Comm comm, void* data, long n, MPI_Datatype type, std::size_t bytes, const char* what) {
+  constexpr long piece = 1L << 30;
+  auto* at = static_cast<char*>(data);
+  for (long done = 0; done < n; done += piece) {
+    const int count = static_cast<int>(std::min(piece, n - done));
+    mpi_check(MPI_Bcast(at + static_cast<std::size_t>(done) * bytes, count, type, 0, comm), what);
+  }
+}
+
+}  // namespace
+
 void broadcast(MPI_Comm comm, std::string& s) {
   long n = static_cast<long>(s.size());
   mpi_check(MPI_Bcast(&n, 1, MPI_LONG, 0, comm), "MPI_Bcast (text size)");
   s.resize(static_cast<std::size_t>(n));
-  mpi_check(MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm), "MPI_Bcast (text)");
+  broadcast_elements(comm, s.data(), n, MPI_CHAR, 1, "MPI_Bcast (text)");
 }
 
 void broadcast(MPI_Comm comm, io::Checkpoint& c) {
@@ -50,7 +66,7 @@ void broadcast(MPI_Comm comm, io::Checkpoint& c) {
     long n = static_cast<long>(values.size());
     mpi_check(MPI_Bcast(&n, 1, MPI_LONG, 0, comm), "MPI_Bcast (checkpoint array size)");
     values.resize(static_cast<std::size_t>(n));
-    mpi_check(MPI_Bcast(values.data(), static_cast<int>(n), MPI_DOUBLE, 0, comm), "MPI_Bcast (checkpoint array)");
+    broadcast_elements(comm, values.data(), n, MPI_DOUBLE, sizeof(double), "MPI_Bcast (checkpoint array)");
   }
 }
 
