@@ -2,13 +2,15 @@
 # make validate: the single-capsule validation runs of docs/validation.md
 # (coupling issue, items 1-4), then their report and figures.
 #
-#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order (default: all four)
+#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda (default: all five)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
 #   FIG8_CORRECTIONS="smoothing full" scripts/validate.sh fig8   also with the velocity corrections
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
 #
 # Resumable: a case whose summary.json says "finished" is not rerun; a case
-# that was interrupted is rerun from scratch (delete it to force a rerun).
+# that was interrupted continues from its newest checkpoint (capsflow resume;
+# checkpoints every 10 wall-clock minutes), or is rerun from scratch when it has
+# none (delete its directory to force a rerun).
 # Results: ROOT/report.md (tables) and docs/figures/validation_*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +19,7 @@ ROOT=${ROOT:-runs/validate}
 THREADS=${THREADS:-$(nproc)}
 mkdir -p "$ROOT"
 groups=("$@")
-[[ ${#groups[@]} -eq 0 ]] && groups=(sphere sphere_fine fig8 ib_order)
+[[ ${#groups[@]} -eq 0 ]] && groups=(sphere sphere_fine fig8 ib_order ib_lambda)
 
 # run NAME CONFIG [--set k=v ...]
 run() {
@@ -28,10 +30,15 @@ run() {
     echo "validate: $name finished earlier, kept"
     return
   fi
+  if compgen -G "$dir/checkpoint/*.h5" > /dev/null; then
+    echo "validate: resuming $name from its newest checkpoint"
+    "$EXE" resume "$dir" --threads "$THREADS" >> "$ROOT/$name.stdout" 2>&1 || echo "validate: $name FAILED (see $dir/log.txt)"
+    return
+  fi
   echo "validate: running $name"
   local args=(run --out "$dir" --force --threads "$THREADS")
   [[ "$config" != "-" ]] && args+=("$config")
-  "$EXE" "${args[@]}" "$@" > "$ROOT/$name.stdout" 2>&1 || echo "validate: $name FAILED (see $dir/log.txt)"
+  "$EXE" "${args[@]}" "$@" --set checkpoint.minutes=10 > "$ROOT/$name.stdout" 2>&1 || echo "validate: $name FAILED (see $dir/log.txt)"
 }
 
 for g in "${groups[@]}"; do
@@ -69,7 +76,14 @@ for g in "${groups[@]}"; do
           done
         done
       done ;;
-    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order)" >&2; exit 2 ;;
+    ib_lambda)  # issue #20: the velocity corrections at a viscosity contrast, lambda = 5, D(t = 1) in an 8a box
+      for v in none smoothing full; do
+        for n in 32 48 64 96; do
+          run "ibl_${v}_$n" - --set "domain.size=[8.0,8.0,8.0]" --set "grid.cells=[$n,$n,$n]" --set capsule[0].level=4 \
+            --set time.t_end=1.0 --set capsule[0].viscosity_ratio=5.0 --set "ib.velocity_correction=\"$v\""
+        done
+      done ;;
+    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order, ib_lambda)" >&2; exit 2 ;;
   esac
 done
 

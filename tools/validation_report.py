@@ -118,8 +118,15 @@ def observed_order(h, D):
     return best[1], best[2], best[3]
 
 
-def fig8_table(runs):
-    print("## The paper's Fig. 8 case: lambda = 2, G = 0.1, bending 0.01, Re = 0.01 (item 2)\n")
+def correction_of(run):
+    """fig8_<n> is the plain interpolation; fig8_<correction>_<n> a velocity correction."""
+    parts = os.path.basename(run.path).split("_")
+    return parts[1] if len(parts) == 3 else "none"
+
+
+def fig8_table(runs, correction="none"):
+    print("## The paper's Fig. 8 case: lambda = 2, G = 0.1, bending 0.01, Re = 0.01 (item 2),"
+          f" velocity correction {correction}\n")
     print("| grid / elements | h [a] | D(t_end) | theta(t_end)/pi | D mean over last 1 | volume drift per unit t |"
           " wall s per unit t | status |")
     print("|---|---|---|---|---|---|---|---|")
@@ -206,6 +213,24 @@ def plot_fig8(runs, out):
     plt.close(fig)
 
 
+def lambda_table(runs):
+    """ib_lambda group: D(t = 1) at lambda = 5 per velocity correction (rows) and grid (columns)."""
+    by = {}
+    for r in runs:
+        if r.summary.get("status") != "finished":
+            continue
+        _, correction, n = os.path.basename(r.path).split("_")
+        by.setdefault(correction, {})[int(n)] = r.data["D"][-1]
+    sizes = sorted({n for row in by.values() for n in row})
+    print("\n## Velocity corrections at lambda = 5: D(t = 1), 8a box, 5120 elements\n")
+    print("| correction | " + " | ".join(f"{n}^3" for n in sizes) + " |")
+    print("|---|" + "---|" * len(sizes))
+    for correction in ("none", "smoothing", "full"):
+        if correction in by:
+            cells = [f"{by[correction][n]:.4f}" if n in by[correction] else "–" for n in sizes]
+            print(f"| {correction} | " + " | ".join(cells) + " |")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("root")
@@ -219,10 +244,17 @@ def main():
     if spheres:
         sphere_table(spheres)
         plot_sphere(spheres, out)
-    if fig8:
-        fig8_table(fig8)
-        plot_fig8(fig8, out)
-    if not spheres and not fig8:
+    for correction in ("none", "smoothing", "full"):
+        group = [r for r in fig8 if correction_of(r) == correction]
+        if group:
+            fig8_table(group, correction)
+    plain = [r for r in fig8 if correction_of(r) == "none"]
+    if plain:  # the figure of docs/validation.md section 2 is of the plain interpolation
+        plot_fig8(plain, out)
+    lam = load(a.root, "ibl_")
+    if lam:
+        lambda_table(lam)
+    if not spheres and not fig8 and not lam:
         raise SystemExit(f"no validation runs under {a.root}")
 
 

@@ -183,6 +183,8 @@ TEST(CampaignExamples, AreValid) {
   if (fs::exists(examples / "rbc_swinging.toml")) {
     const auto s = read_sweep_file(examples / "rbc_phase_diagram.toml");
     EXPECT_EQ(sweep_cases(s).size(), 25u);
+    const auto dense = read_sweep_file(examples / "rbc_phase_diagram_dense.toml");  // issue #20's grid
+    EXPECT_EQ(sweep_cases(dense).size(), 48u);
     ++checked;
   }
   if (fs::exists(examples / "pair_spheres.toml")) {
