@@ -31,7 +31,10 @@ def main(src, out):
         if isinstance(caps, list) and caps:
             c = caps[0]
             m = c.get("motion", {})
-            for k in ("regime", "mean_theta", "swing_amplitude", "period", "tank_treading_frequency"):
+            for k in ("regime", "mean_theta", "swing_amplitude", "period", "tank_treading_frequency",
+                      "sequence", "changed_at"):
+                if k not in fields:  # a table from before the column existed
+                    continue
                 v = m.get(k)
                 r[k] = "" if v is None else v
             r["D"], r["theta"] = c.get("D", ""), c.get("theta", "")

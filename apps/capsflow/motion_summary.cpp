@@ -17,6 +17,8 @@ io::JsonObject motion_json(const analysis::MotionResult& r) {
       .set("flips", r.flips)
       .set("swings", r.swings)
       .set("analysed_from", r.analysed_from)
+      .set("sequence", r.sequence)
+      .set("changed_at", r.changed_at)
       .set("reason", r.reason);
   return j;
 }
@@ -25,7 +27,7 @@ analysis::MotionResult capsule_motion(const io::CsvTable& table, int capsule, co
   for (const char* needed : {"t", "capsule", "theta"})
     if (!table.has(needed)) {
       analysis::MotionResult r;
-      r.mean_theta = r.swing_amplitude = r.period = r.tank_treading_frequency = std::nan("");
+      r.mean_theta = r.swing_amplitude = r.period = r.tank_treading_frequency = r.changed_at = std::nan("");
       r.reason = std::string(table.source()) + " has no column '" + needed + "'";
       return r;
     }

@@ -157,7 +157,8 @@ std::string sweep_table(const SweepFile& sweep, const std::vector<SweepCase>& ca
   for (const auto& o : outcomes) by_name[o.spec.name] = &o;
   std::string out = "case";
   for (const auto& p : sweep.parameters) add_cell(out, csv_cell(p.key));
-  out += ",status,wall_seconds,regime,mean_theta,swing_amplitude,period,tank_treading_frequency,D,theta,run_dir\n";
+  out += ",status,wall_seconds,regime,mean_theta,swing_amplitude,period,tank_treading_frequency,sequence,changed_at,D,theta,"
+         "run_dir\n";
   for (const auto& c : cases) {
     out += csv_cell(c.spec.name);
     for (const auto& l : c.labels) add_cell(out, csv_cell(l));
@@ -181,7 +182,7 @@ std::string sweep_table(const SweepFile& sweep, const std::vector<SweepCase>& ca
     if (wall.empty() && o && o->status != CaseStatus::reused) wall = fmt::format("{:.3f}", o->wall_seconds);
     add_cell(out, status);
     add_cell(out, wall);
-    for (const char* f : {"regime", "mean_theta", "swing_amplitude", "period", "tank_treading_frequency"})
+    for (const char* f : {"regime", "mean_theta", "swing_amplitude", "period", "tank_treading_frequency", "sequence", "changed_at"})
       add_cell(out, current ? json_cell(summary, std::string("capsules.0.motion.") + f) : std::string());
     add_cell(out, current ? json_cell(summary, "capsules.0.D") : std::string());
     add_cell(out, current ? json_cell(summary, "capsules.0.theta") : std::string());

@@ -137,6 +137,8 @@ TEST(Motion, TransientSwingingThenTumbling) {
       [](double t) { return t < 51.25 ? 0.3 + 0.15 * std::sin(2 * pi * t / 5.0) : 0.45 - pi * (t - 51.25) / 8.0; }, 100.0);
   const auto r = classify(s);
   EXPECT_EQ(r.regime, MotionRegime::transient) << r.reason;
+  EXPECT_EQ(r.sequence, "swinging -> tumbling");
+  EXPECT_NEAR(r.changed_at, 51.25, 0.05);  // the last swing maximum, where the fall begins
   EXPECT_NEAR(r.period, 8.0, 0.05);
   EXPECT_NEAR(r.swing_amplitude, 0.15, 2e-3);
   EXPECT_NEAR(r.mean_theta, 0.3, 5e-3);
@@ -155,6 +157,10 @@ TEST(Motion, Intermittent) {
   const auto s = sample(theta, 4 * 31.0);
   const auto r = classify(s);
   EXPECT_EQ(r.regime, MotionRegime::intermittent) << r.reason;
+  // The analysed part (from 24.8) starts in the first cycle's tumbling, whose last flip is the
+  // second crossing of -pi/2 - k pi after t = 15: 15 + (0.42 + pi/2) / (pi/8) + 8 = 28.07.
+  EXPECT_EQ(r.sequence, "tumbling <-> swinging");
+  EXPECT_NEAR(r.changed_at, 15 + (0.42 + pi / 2) / (pi / 8) + 8, 0.05);
   EXPECT_NEAR(r.period, 8.0, 0.1);
   EXPECT_NEAR(r.swing_amplitude, 0.12, 5e-3);
   EXPECT_NEAR(r.mean_theta, 0.3, 0.01);
@@ -166,6 +172,24 @@ TEST(Motion, WithoutPhaseTheFrequencyIsUnknown) {
   const auto r = classify(s, false);
   EXPECT_EQ(r.regime, MotionRegime::swinging);
   EXPECT_TRUE(std::isnan(r.tank_treading_frequency));
+  EXPECT_TRUE(r.sequence.empty()) << r.sequence;  // one regime: no change to report
+  EXPECT_TRUE(std::isnan(r.changed_at));
+}
+
+// Catches: tumbling that turns into swinging (a start-up longer than the discarded fifth) reported
+// as swinging without saying so, or the change put at the wrong event.
+TEST(Motion, TumblingThenSwingingSaysWhen) {
+  const double T0 = 40;
+  const auto theta = [&](double t) {
+    const double at_T0 = 0.45 - pi * T0 / 8;  // tumbling at pi/8 per unit, then swinging from a maximum
+    return t < T0 ? 0.45 - pi * t / 8 : at_T0 - 0.15 + 0.15 * std::cos(2 * pi * (t - T0) / 5.0);
+  };
+  const auto r = classify(sample(theta, 100.0));
+  EXPECT_EQ(r.regime, MotionRegime::swinging) << r.reason;
+  EXPECT_EQ(r.sequence, "tumbling -> swinging");
+  // Flips where theta = -pi/2 - k pi: t = 8 (0.45 + pi/2 + k pi) / pi; the last before T0 is k = 4.
+  EXPECT_NEAR(r.changed_at, 8 * (0.45 + pi / 2 + 4 * pi) / pi, 0.05);
+  EXPECT_NEAR(r.period, 5.0, 0.05);
 }
 
 // Catches: confident answers from too little data.

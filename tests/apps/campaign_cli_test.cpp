@@ -76,7 +76,7 @@ TEST_F(CampaignCli, SweepRunsWritesTableAndResumes) {
   auto rows = lines(read(dir / "root" / "sweep.csv"));
   ASSERT_EQ(rows.size(), 5u) << read(dir / "root" / "sweep.csv");
   EXPECT_EQ(rows[0].rfind("case,capsule.0.G,capsule.0.viscosity_ratio,status,wall_seconds,regime,mean_theta,"
-                          "swing_amplitude,period,tank_treading_frequency,D,theta,run_dir", 0), 0u) << rows[0];
+                          "swing_amplitude,period,tank_treading_frequency,sequence,changed_at,D,theta,run_dir", 0), 0u) << rows[0];
   EXPECT_EQ(rows[1].rfind("G_0.1__viscosity_ratio_1,0.1,1,finished,", 0), 0u) << rows[1];
   EXPECT_EQ(rows[2].rfind("G_0.1__viscosity_ratio_2,0.1,2,finished,", 0), 0u) << rows[2];
   EXPECT_EQ(rows[3].rfind("G_0.2__viscosity_ratio_1,0.2,1,finished,", 0), 0u) << rows[3];

@@ -213,6 +213,7 @@ MotionResult classify_motion(const std::vector<double>& t_all, const std::vector
   MotionResult r;
   r.tank_treading_frequency = nan;
   r.mean_theta = r.swing_amplitude = r.period = nan;
+  r.changed_at = nan;
   const bool has_phase = !phase_all.empty();
   if (t_all.size() != theta_all.size() || (has_phase && phase_all.size() != t_all.size())) {
     r.reason = "t, theta and phase have different lengths";
@@ -315,7 +316,10 @@ MotionResult classify_motion(const std::vector<double>& t_all, const std::vector
       r.reason += "; note: the membrane also turns by a full tank-treading turn per flip";
     return r;
   }
-  // Swinging and tumbling both occur.
+  // Swinging and tumbling both occur: the order and the end of the first stretch.
+  r.sequence = runs.size() > 2 ? (runs.front().tumbling ? "tumbling <-> swinging" : "swinging <-> tumbling")
+                               : (runs.front().tumbling ? "tumbling -> swinging" : "swinging -> tumbling");
+  r.changed_at = runs.front().events.back().t;
   if (runs.size() == 2 && !runs.front().tumbling) {
     // Swinging first, then tumbling to the end: the transient of Fig. 11.
     const auto& sw = runs.front().events;

@@ -43,6 +43,14 @@ struct MotionResult {
   int flips = 0;                       // times theta passed -pi/2 downwards (tumbling flips)
   int swings = 0;                      // swing reversals (a local minimum or maximum of theta)
   double analysed_from = 0;            // [1/shear rate] first time analysed
+  // When the motion changes between swinging and tumbling in the analysed part: the order seen,
+  // "swinging -> tumbling" (transient), "tumbling -> swinging" (a start-up, then the swinging that
+  // is the regime) or "swinging <-> tumbling" / "tumbling <-> swinging" (intermittent, its first
+  // stretch first), and
+  // the time of the first change: the last event (swing reversal or flip) of the first stretch.
+  // Empty and NaN for a single regime.
+  std::string sequence;
+  double changed_at = 0;               // [1/shear rate]
   std::string reason;                  // why: the evidence, or what is missing when undetermined
 };
 
