@@ -169,9 +169,6 @@ void MarkerTransfer::spread(const std::vector<const std::vector<Vec3>*>& forces,
   spread_share(forces, fields, set_to);
 }
 
-// One region: the weights, a barrier (a level's sum needs every marker's weights), the spread. A
-// marker reaching through a wall stops the spread before it writes outside a field; the error is
-// thrown after the region (an exception may not leave it).
 // Which fields hold what the record says (then only its rows are set back), and the record made
 // ready for this spread: its row flags sized to the windows (once), its description invalid until
 // the spread has completed.
@@ -193,6 +190,9 @@ std::array<bool, 3> MarkerTransfer::prepare(SpreadRecord& record, const std::arr
   return rows_only;
 }
 
+// One region: the weights, a barrier (a level's sum needs every marker's weights), the spread. A
+// marker reaching through a wall stops the spread before it writes outside a field; the error is
+// thrown after the region (an exception may not leave it).
 void MarkerTransfer::locate_and_spread(const std::vector<const std::vector<Vec3>*>& sets, const std::vector<std::string>& names,
                                        const std::vector<const std::vector<Vec3>*>& forces,
                                        const std::array<double*, 3>& fields, const std::array<double, 3>& set_to,
