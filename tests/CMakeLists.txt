@@ -5,6 +5,7 @@ function(capsflow_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} capsflow_options GTest::gtest GTest::gtest_main fmt::fmt)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # shared test helpers (scratch_dir.hpp)
   target_compile_definitions(${name} PRIVATE
     CAPSFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAPSFLOW_EXE="$<TARGET_FILE:capsflow>")

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "shell.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -44,14 +45,8 @@ const std::string kCase =
 
 class MpiRun : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("capsflow_mpi_" + std::to_string(getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  fs::path dir;
+  capsflow_tests::ScratchDir scratch{"capsflow_mpi"};
+  const fs::path dir = scratch.path;
 };
 
 }  // namespace

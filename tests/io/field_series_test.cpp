@@ -12,6 +12,7 @@
 
 #include "capsflow/core/error.hpp"
 #include "capsflow/io/hdf5_file.hpp"
+#include "scratch_dir.hpp"
 
 using namespace capsflow::io;
 using capsflow::IoError;
@@ -76,14 +77,8 @@ int check_xdmf(const fs::path& dir, const std::string& text) {
 
 class FieldSeriesTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("capsflow_fields_" + std::to_string(getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  fs::path dir;
+  capsflow_tests::ScratchDir scratch{"capsflow_fields"};
+  const fs::path dir = scratch.path;
 };
 
 }  // namespace

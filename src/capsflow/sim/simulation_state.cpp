@@ -16,6 +16,20 @@ void Simulation::refuse_on_slabs(const char* what) const {
 
 namespace {
 
+// The step history of a Navier-Stokes stepper (NavierStokes, or SlabNavierStokes on MPI; the same
+// accessors) as checkpoint array "ns_state": whether the previous advection is valid, t, steps.
+template <class Stepper>
+std::array<double, 3> ns_state_of(const Stepper& ns) {
+  return {ns.has_previous_advection() ? 1.0 : 0.0, ns.time(), static_cast<double>(ns.steps())};
+}
+
+template <class Stepper>
+void restore_ns_state(Stepper& ns, const std::vector<double>& st) {
+  ns.set_previous_advection_valid(st.at(0) != 0.0);
+  ns.set_time(st.at(1));
+  ns.set_steps(static_cast<long>(st.at(2)));
+}
+
 void unflatten(const std::vector<double>& a, std::vector<Vec3>& v, const std::string& name) {
   if (a.size() != 3 * v.size())
     throw IoError(fmt::format("checkpoint array {} has {} values, this configuration needs {}", name, a.size(), 3 * v.size()));
@@ -142,8 +156,7 @@ void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerpri
       set_values(slot(name("ns_advection_y")), adv.y);
       set_values(slot(name("ns_advection_z")), adv.z);
     }
-    set_values(slot(name("ns_state")), std::array<double, 3>{sns->has_previous_advection() ? 1.0 : 0.0, sns->time(),
-                                                            static_cast<double>(sns->steps())});
+    set_values(slot(name("ns_state")), ns_state_of(*sns));
   }
   if (ns_) {
     const fluid::NavierStokes& ns = *ns_;
@@ -151,8 +164,7 @@ void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerpri
     set_values(slot([] { return std::string("ns_advection_x"); }), adv.x);
     set_values(slot([] { return std::string("ns_advection_y"); }), adv.y);
     set_values(slot([] { return std::string("ns_advection_z"); }), adv.z);
-    set_values(slot([] { return std::string("ns_state"); }),
-               std::array<double, 3>{ns_->has_previous_advection() ? 1.0 : 0.0, ns_->time(), static_cast<double>(ns_->steps())});
+    set_values(slot([] { return std::string("ns_state"); }), ns_state_of(ns));
   }
   c.arrays.resize(next);
 }
@@ -203,10 +215,7 @@ void Simulation::restore_state_impl(const io::Checkpoint& c) {
       SlabCoupling::restore_part(grid_, s, Location::x_face, c.array("ns_advection_x"), adv.x, "ns_advection_x");
       SlabCoupling::restore_part(grid_, s, Location::y_face, c.array("ns_advection_y"), adv.y, "ns_advection_y");
       SlabCoupling::restore_part(grid_, s, Location::z_face, c.array("ns_advection_z"), adv.z, "ns_advection_z");
-      const auto& st = c.array("ns_state");
-      sns->set_previous_advection_valid(st.at(0) != 0.0);
-      sns->set_time(st.at(1));
-      sns->set_steps(static_cast<long>(st.at(2)));
+      restore_ns_state(*sns, c.array("ns_state"));
     }
     slab_->refresh_top_face();
   } else {
@@ -224,10 +233,7 @@ void Simulation::restore_state_impl(const io::Checkpoint& c) {
     fill(adv.x, c.array("ns_advection_x"), "ns_advection_x");
     fill(adv.y, c.array("ns_advection_y"), "ns_advection_y");
     fill(adv.z, c.array("ns_advection_z"), "ns_advection_z");
-    const auto& st = c.array("ns_state");
-    ns_->set_previous_advection_valid(st.at(0) != 0.0);
-    ns_->set_time(st.at(1));
-    ns_->set_steps(static_cast<long>(st.at(2)));
+    restore_ns_state(*ns_, c.array("ns_state"));
   }
 }
 
