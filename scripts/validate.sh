@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# make validate: the single-capsule validation runs of docs/validation.md
-# (coupling issue, items 1-4), then their report and figures.
+# make validate: the validation runs of docs/validation.md (single capsules,
+# coupling issue items 1-4; pairs, issue #20 item 4), then their report and figures.
 #
-#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda (default: all five)
+#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda pairs pairs_fine
+#                                      (default: all but pairs_fine)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
 #   FIG8_CORRECTIONS="smoothing full" scripts/validate.sh fig8   also with the velocity corrections
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
@@ -19,7 +20,7 @@ ROOT=${ROOT:-runs/validate}
 THREADS=${THREADS:-$(nproc)}
 mkdir -p "$ROOT"
 groups=("$@")
-[[ ${#groups[@]} -eq 0 ]] && groups=(sphere sphere_fine fig8 ib_order ib_lambda)
+[[ ${#groups[@]} -eq 0 ]] && groups=(sphere sphere_fine fig8 ib_order ib_lambda pairs)
 
 # run NAME CONFIG [--set k=v ...]
 run() {
@@ -39,6 +40,46 @@ run() {
   local args=(run --out "$dir" --force --threads "$THREADS")
   [[ "$config" != "-" ]] && args+=("$config")
   "$EXE" "${args[@]}" "$@" --set checkpoint.minutes=10 > "$ROOT/$name.stdout" 2>&1 || echo "validate: $name FAILED (see $dir/log.txt)"
+}
+
+# The pair group: streamlines round one capsule (Figs. 13, 16), red-cell pair
+# trajectories (Fig. 15), and the bifurcation points y0c (Figs. 14, 17), one
+# thread per run (THREADS is for the single runs).
+pair_figures() {
+  local fig=docs/figures py=/usr/bin/python3
+  # Fig. 13: a sphere of the pair (G = 0.2, bending 0.01, 1280 elements, h = a/4, Re = 0.001) alone,
+  # tank-treading at the centre of a channel 5a and 30a high; the fluid's shear plane at t = 10.
+  local sphere=(--set "capsule[0].G=0.2" --set capsule[0].bending=0.01 --set capsule[0].level=3 --set flow.Re=0.001
+                --set time.t_end=10.0 --set output.every=40)
+  run streamlines_sphere_Ly5 examples/single_sphere.toml "${sphere[@]}" --set "domain.size=[20.0,5.0,10.0]" \
+    --set "grid.cells=[80,20,40]" --set time.dt=0.0125 --set output.fields_every=800 --set output.membranes_every=800
+  run streamlines_sphere_Ly30 examples/single_sphere.toml "${sphere[@]}" --set "domain.size=[20.0,30.0,10.0]" \
+    --set "grid.cells=[80,120,40]" --set time.dt=0.004 --set output.fields_every=2500 --set output.membranes_every=2500
+  # Fig. 16: one tumbling red cell of the pair (biconcave, Skalak, G = 0.05) at Ly = 10a, snapshots every unit of time.
+  run streamlines_rbc_Ly10 examples/rbc_swinging.toml --set "capsule[0].G=0.05" --set capsule[0].viscosity_ratio=1.0 \
+    --set flow.Re=0.001 --set "domain.size=[20.0,10.0,10.0]" --set "grid.cells=[80,40,40]" --set time.dt=0.0125 \
+    --set time.t_end=8.0 --set output.every=40 --set output.fields_every=80 --set output.membranes_every=80
+  for n in Ly5 Ly30; do
+    [[ -d "$ROOT/streamlines_sphere_$n/fields" ]] && $py tools/plot_streamlines.py "$ROOT/streamlines_sphere_$n" \
+      --frame capsule --out "$fig/pair_streamlines_sphere_$n.png"
+  done
+  for step in 480 560; do  # t = 6 and 7 at dt = 0.0125
+    [[ -d "$ROOT/streamlines_rbc_Ly10/fields" ]] && $py tools/plot_streamlines.py "$ROOT/streamlines_rbc_Ly10" \
+      --step $step --frame capsule --out "$fig/pair_streamlines_rbc_step$step.png"
+  done
+  # Fig. 15: two tumbling red cells (examples/pair_rbc.toml, G = 0.05, Ly = 10a) from several offsets y0.
+  local dirs=()
+  for y in 0.2 0.3 0.34 0.36 0.38 0.4 0.45 0.5; do
+    run "pair_rbc_y0_$y" examples/pair_rbc.toml --set "capsule[0].center=[-5.0,$y,0.0]" \
+      --set "capsule[1].center=[5.0,-$y,0.0]" --set time.dt=0.0125 --set time.max_volume_change=0.1
+    dirs+=("$ROOT/pair_rbc_y0_$y")
+  done
+  $py tools/plot_trajectories.py -o "$fig/pair_trajectories_rbc_Ly10.png" "${dirs[@]}" || true
+  # Figs. 14 and 17: y0c against Ly (resumable campaigns of their own; docs/campaigns.md).
+  for c in pair_bifurcation_fig14 pair_bifurcation_rbc; do
+    "$EXE" bifurcate "examples/$c.toml" --out "$ROOT/$c" > "$ROOT/$c.stdout" 2>&1 || echo "validate: $c did not converge everywhere (see $ROOT/$c/bifurcation.csv)"
+    $py tools/plot_bifurcation.py "$ROOT/$c/bifurcation.csv" -o "$fig/$c.png" || true
+  done
 }
 
 for g in "${groups[@]}"; do
@@ -83,7 +124,20 @@ for g in "${groups[@]}"; do
             --set time.t_end=1.0 --set capsule[0].viscosity_ratio=5.0 --set "ib.velocity_correction=\"$v\""
         done
       done ;;
-    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order, ib_lambda)" >&2; exit 2 ;;
+    pairs)  # issue #20 item 4: the paper's Figs. 13-17 at h = a/4 (docs/pairs.md), about 1.5 h on 2 cores
+      pair_figures ;;
+    pairs_fine)  # issue #20 item 4: pair outcomes near the thresholds again at h = a/6 and 5120 elements (~10 min each)
+      local_fine=(--set "grid.cells=[120,60,60]" --set capsule[0].level=4 --set capsule[1].level=4 --set time.dt=0.008
+                  --set time.max_volume_change=0.1)
+      for y in 0.25 0.29; do  # spheres, G = 0.2, Ly = 10a: reversing / crossing either side of y0c = 0.27 at h = a/4
+        run "pair_fine_sphere_y0_$y" examples/pair_spheres.toml "${local_fine[@]}" \
+          --set "capsule[0].center=[-5.0,$y,0.0]" --set "capsule[1].center=[5.0,-$y,0.0]"
+      done
+      for y in 0.3 0.34 0.36 0.4; do  # red cells, G = 0.05: the rotation the paper has at 0.3, the jump at 0.36
+        run "pair_fine_rbc_y0_$y" examples/pair_rbc.toml "${local_fine[@]}" \
+          --set "capsule[0].center=[-5.0,$y,0.0]" --set "capsule[1].center=[5.0,-$y,0.0]"
+      done ;;
+    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order, ib_lambda, pairs, pairs_fine)" >&2; exit 2 ;;
   esac
 done
 

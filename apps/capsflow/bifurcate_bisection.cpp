@@ -7,7 +7,23 @@
 
 namespace capsflow::app {
 
-Bisection::Bisection(double low, double high, double tolerance, int max_evaluations, std::string below, std::string above)
+namespace {
+
+bool is_one_of(const std::string& outcome, const std::vector<std::string>& names) {
+  return std::find(names.begin(), names.end(), outcome) != names.end();
+}
+
+// "reversing" or "reversing or rotation", for the messages.
+std::string either(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : " or ") + names[i];
+  return s;
+}
+
+}  // namespace
+
+Bisection::Bisection(double low, double high, double tolerance, int max_evaluations, std::vector<std::string> below,
+                     std::vector<std::string> above)
     : low_(low), high_(high), tol_(tolerance), max_eval_(max_evaluations), below_(std::move(below)), above_(std::move(above)) {
   if (!(low < high) || !(tolerance > 0)) stop(false, "needs low < high and a positive tolerance");
 }
@@ -45,19 +61,21 @@ void Bisection::record(double y, const std::string& outcome) {
   history_.emplace_back(y, outcome);
   if (y == low_ && !low_outcome_) {
     low_outcome_ = outcome;
-    if (outcome != below_)
-      stop(false, fmt::format("the lower end y0 = {} gave {}, not {}: widen the bracket downwards", y, outcome, below_));
+    if (!is_one_of(outcome, below_))
+      stop(false, fmt::format("the lower end y0 = {} gave {}, not {}: widen the bracket downwards", y, outcome,
+                              either(below_)));
   } else if (y == high_ && !high_outcome_) {
     high_outcome_ = outcome;
-    if (outcome != above_)
-      stop(false, fmt::format("the upper end y0 = {} gave {}, not {}: widen the bracket upwards", y, outcome, above_));
-  } else if (outcome == below_) {
+    if (!is_one_of(outcome, above_))
+      stop(false, fmt::format("the upper end y0 = {} gave {}, not {}: widen the bracket upwards", y, outcome,
+                              either(above_)));
+  } else if (is_one_of(outcome, below_)) {
     low_ = y;
-  } else if (outcome == above_) {
+  } else if (is_one_of(outcome, above_)) {
     high_ = y;
   } else {
-    stop(false, fmt::format("y0 = {} gave {} (neither {} nor {}); no single threshold in [{}, {}]", y, outcome, below_,
-                            above_, low_, high_));
+    stop(false, fmt::format("y0 = {} gave {} (neither {} nor {}); no single threshold in [{}, {}]", y, outcome,
+                            either(below_), either(above_), low_, high_));
   }
 }
 

@@ -1,6 +1,10 @@
 #pragma once
 // Bisection for the critical initial offset y0c of a capsule pair: below it
 // the pair reverses, above it the pair crosses (Le & Tan 2014, Figs. 14, 17).
+// Which outcomes count as "below" and "above" is a parameter: tumbling red
+// cells also orbit each other (`rotation`, the paper's Fig. 15 at y0 = 0.3 a)
+// between the reversing and the crossing offsets, and Fig. 17's y0c is then
+// the lower edge of the crossing range.
 // Kept apart from the runs: it only asks for outcomes at offsets and is
 // told them, so it is tested on a stub outcome function, and the runner can
 // evaluate several channel heights at once.
@@ -13,10 +17,11 @@ namespace capsflow::app {
 
 class Bisection {
  public:
-  // [low, high]: low expected `below` (reversing), high expected `above`
-  // (crossing); stop when high - low <= tolerance or after max_evaluations.
-  Bisection(double low, double high, double tolerance, int max_evaluations, std::string below = "reversing",
-            std::string above = "crossing");
+  // [low, high]: low expected to give one of `below` (reversing), high one
+  // of `above` (crossing); stop when high - low <= tolerance or after
+  // max_evaluations. An outcome in neither list stops the search.
+  Bisection(double low, double high, double tolerance, int max_evaluations,
+            std::vector<std::string> below = {"reversing"}, std::vector<std::string> above = {"crossing"});
 
   // The offsets to evaluate now (both ends first, then one midpoint at a
   // time); empty while waiting for outcomes, or when done.
@@ -36,7 +41,7 @@ class Bisection {
   void stop(bool converged, std::string why);
   double low_, high_, tol_;
   int max_eval_;
-  std::string below_, above_;
+  std::vector<std::string> below_, above_;
   std::optional<std::string> low_outcome_, high_outcome_;
   std::vector<double> asked_;  // queried, outcome not recorded yet
   std::vector<std::pair<double, std::string>> history_;

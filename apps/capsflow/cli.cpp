@@ -135,7 +135,8 @@ int dispatch(int argc, const char* const* argv) {
       "bifurcate", "Bisect the initial offset y0 of a capsule pair for the reversing/crossing threshold y0c; "
                    "writes ROOT/bifurcation.csv (docs/campaigns.md)");
   bifurcate->add_option("BIF", bif_file, "Bifurcation file (TOML): base, out, jobs, threads, set, y_low, y_high, "
-                                         "tolerance, heights, max_evaluations, t_end_factor")
+                                         "tolerance, heights, G, reversing_outcomes, crossing_outcomes, "
+                                         "max_evaluations, t_end_factor")
       ->type_name("BIF.toml")->required();
   bifurcate->add_option("-o,--out", bif_out, "Output root (replaces the file's `out`)");
   bifurcate->add_option("-j,--jobs", bif_opt.jobs, "Concurrent runs (replaces the file's `jobs`)")->check(CLI::Range(1, 4096));

@@ -70,6 +70,34 @@ TEST(Bisection, OtherOutcomeStops) {
   EXPECT_EQ(b.evaluations(), 3);  // ends, then 0.5 gave rotation
 }
 
+// Tumbling red cells orbit each other between the reversing and the crossing
+// offsets (Le & Tan's Fig. 15): with rotation counted on the reversing side the
+// search finds the lower edge of the crossing range, and a lower end that
+// rotates is accepted. Catches: an outcome list that is ignored, or only its
+// first name used.
+TEST(Bisection, OutcomesCountedOnTheReversingSide) {
+  const auto outcome = [](double y) {
+    return std::string(y < 0.25 ? "reversing" : y < 0.4 ? "rotation" : "crossing");
+  };
+  for (double low : {0.0, 0.3}) {  // a reversing and a rotating lower end
+    Bisection b(low, 1.0, 0.01, 50, {"reversing", "rotation"}, {"crossing"});
+    for (auto q = b.queries(); !q.empty(); q = b.queries())
+      for (double y : q) b.record(y, outcome(y));
+    ASSERT_TRUE(b.converged()) << b.message();
+    EXPECT_NEAR(b.critical(), 0.4, 0.01);
+  }
+  // The same outcomes with the default lists stop at the first rotation, naming both sides.
+  Bisection plain(0.0, 1.0, 0.01, 50);
+  for (auto q = plain.queries(); !q.empty(); q = plain.queries())
+    for (double y : q) plain.record(y, outcome(y));
+  EXPECT_FALSE(plain.converged());
+  // And a lower end outside the list says what it expected.
+  Bisection wrong(0.3, 1.0, 0.01, 50, {"reversing"}, {"crossing", "collision"});
+  for (auto q = wrong.queries(); !q.empty(); q = wrong.queries())
+    for (double y : q) wrong.record(y, outcome(y));
+  EXPECT_NE(wrong.message().find("gave rotation, not reversing"), std::string::npos) << wrong.message();
+}
+
 TEST(Bisection, EvaluationLimit) {
   const auto b = bisect(0.0, 1.0, 1e-9, 6, [](double y) { return threshold_at(0.3, y); });
   EXPECT_FALSE(b.converged());

@@ -129,14 +129,47 @@ TEST_F(Campaign, BifurcationCasesSetHeightAndOffsets) {
   EXPECT_EQ(bifurcation_case(f, 10.0, 1.0).overrides.back(), "time.t_end=10.0");
 }
 
+// `G = [...]`: one bisection per G and height, both capsules' G set, each G in
+// its own folder (the paper's Fig. 14 has a curve per G). Catches: a G applied
+// to one capsule only, two G values sharing run directories, or a list whose
+// cases are not validated.
+TEST_F(Campaign, BifurcationCasesPerG) {
+  const auto b = read_bifurcation_file(write(
+      "g.toml", "base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.05\nG = [0.1, 0.5]\n"
+                "reversing_outcomes = [\"reversing\", \"rotation\"]\n"));
+  EXPECT_EQ(b.G_values, (std::vector<double>{0.1, 0.5}));
+  EXPECT_EQ(b.reversing_outcomes, (std::vector<std::string>{"reversing", "rotation"}));
+  EXPECT_EQ(b.crossing_outcomes, (std::vector<std::string>{"crossing"}));
+  const auto c = bifurcation_case(b, 10.0, 0.3, 0.5);
+  EXPECT_EQ(c.overrides, (std::vector<std::string>{"domain.size=[10.0,10.0,10.0]", "grid.cells=[16,16,16]",
+                                                   "capsule[0].center=[-2.5,0.3,0.0]", "capsule[1].center=[2.5,-0.3,0.0]",
+                                                   "capsule[0].G=0.5", "capsule[1].G=0.5"}));
+  EXPECT_EQ(c.name, "G_0.5__Ly_10__y0_0.3");
+  EXPECT_EQ(c.run_dir.filename(), "y0_0.3");
+  EXPECT_EQ(c.run_dir.parent_path().parent_path().filename(), "G_0.5");
+  EXPECT_NE(c.fingerprint, bifurcation_case(b, 10.0, 0.3, 0.1).fingerprint);
+  // Without a G list: the base's G and the folders as before.
+  EXPECT_EQ(bifurcation_case(b, 10.0, 0.3).name, "Ly_10__y0_0.3");
+}
+
 TEST_F(Campaign, BadBifurcationFilesAreRefused) {
+  const std::string ok = "base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.05\n";
+  EXPECT_HAS(bif_error(ok + "G = [0.1, 0.1]\n"), "G: 0.1 listed twice");
+  EXPECT_HAS(bif_error(ok + "G = 0.1\n"), "G: must be a non-empty list");
+  EXPECT_HAS(bif_error(ok + "G = [0.1, -0.2]\n"), "G: every value must be a positive number");
+  EXPECT_HAS(bif_error(ok + "heights = [5, 5]\n"), "heights: 5 listed twice");
+  EXPECT_HAS(bif_error(ok + "reversing_outcomes = [\"revresing\"]\n"),
+             "reversing_outcomes: revresing is not a pair outcome; allowed: crossing, reversing, rotation, collision");
+  EXPECT_HAS(bif_error(ok + "crossing_outcomes = []\n"), "crossing_outcomes: must be a non-empty list");
+  EXPECT_HAS(bif_error(ok + "crossing_outcomes = [\"crossing\", \"reversing\"]\n"),
+             "reversing is in both reversing_outcomes and crossing_outcomes");
   EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_hihg = 1.0\ntolerance = 0.05\n"),
              "y_hihg: unknown key; did you mean 'y_high'?");
   EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 1.0\ny_high = 0.5\ntolerance = 0.05\n"), "must be below y_high");
   EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = -1\n"),
              "tolerance: must be a positive number");
   EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.1\nheights = [10, \"x\"]\n"),
-             "every Ly must be a positive number");
+             "heights: every value must be a positive number (channel heights Ly (in a))");
   EXPECT_HAS(bif_error("base = \"base.toml\"\ny_low = 0.1\ny_high = 1.0\ntolerance = 0.1\n"), "a pair needs exactly 2");
   // y_high puts the capsules through the walls of a low channel: the configuration's own check.
   EXPECT_HAS(bif_error("base = \"pair.toml\"\ny_low = 0.1\ny_high = 4.5\ntolerance = 0.1\n"), "Ly = 10, y0 = 4.5");
@@ -190,6 +223,10 @@ TEST(CampaignExamples, AreValid) {
   if (fs::exists(examples / "pair_spheres.toml")) {
     const auto b = read_bifurcation_file(examples / "pair_bifurcation.toml");
     EXPECT_EQ(b.heights, (std::vector<double>{5.0, 10.0}));
+    const auto fig14 = read_bifurcation_file(examples / "pair_bifurcation_fig14.toml");
+    EXPECT_EQ(fig14.G_values, (std::vector<double>{0.1, 0.2, 0.5}));
+    const auto fig17 = read_bifurcation_file(examples / "pair_bifurcation_rbc.toml");  // biconcave cells: orbits above y0c
+    EXPECT_EQ(fig17.crossing_outcomes, (std::vector<std::string>{"crossing", "rotation"}));
     ++checked;
   }
   if (checked == 0) GTEST_SKIP() << "the examples' base configurations are not in this tree yet";
