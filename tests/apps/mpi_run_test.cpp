@@ -51,13 +51,17 @@ class MpiRun : public ::testing::Test {
 
 }  // namespace
 
+// With fluid snapshots of the whole box every 24 steps, gathered on rank 0 from the slabs.
 TEST_F(MpiRun, ThreeRanksWriteTheRunOfOneProcessBitwise) {
-  const Result one = alone("run --out " + (dir / "one").string() + " " + kCase + "--set time.t_end=1.0");
+  const std::string fields = "--set output.fields_every=24 --set output.fields=\\\"volume\\\" ";
+  const Result one = alone("run --out " + (dir / "one").string() + " " + kCase + fields + "--set time.t_end=1.0");
   ASSERT_EQ(one.code, 0) << one.output;
-  const Result three = on_ranks(3, "run --out " + (dir / "three").string() + " " + kCase + "--set time.t_end=1.0");
+  const Result three = on_ranks(3, "run --out " + (dir / "three").string() + " " + kCase + fields + "--set time.t_end=1.0");
   ASSERT_EQ(three.code, 0) << three.output;
-  for (const char* f : {"capsules.csv", "fluid.csv", "checkpoint/step_000000048.h5"})
+  for (const char* f : {"capsules.csv", "fluid.csv", "checkpoint/step_000000048.h5", "fields/step_000024.h5",
+                        "fields/step_000048.h5", "fields.xdmf"})
     EXPECT_EQ(read(dir / "one" / f), read(dir / "three" / f)) << f << " differs";
+  ASSERT_TRUE(fs::exists(dir / "three" / "fields" / "step_000048.h5"));
   const std::string log = read(dir / "three" / "log.txt");
   EXPECT_NE(log.find("MPI: 3 ranks x 1 OpenMP threads"), std::string::npos) << log;
   EXPECT_NE(log.find("MPI communication on rank 0"), std::string::npos) << log;

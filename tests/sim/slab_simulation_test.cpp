@@ -152,7 +152,6 @@ TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
     }
   };
   refused({"capsule[0].viscosity_ratio=5.0"}, "capsule[0].viscosity_ratio");
-  refused({"output.fields_every=10"}, "output.fields_every");
   sim::Simulation s(small({}), 1, std::nullopt, MPI_COMM_WORLD);
   EXPECT_THROW(s.start_from(s.save_state("x"), "another run"), UnsupportedError);
 }

@@ -28,8 +28,11 @@ Snapshots::Snapshots(const config::Config& cfg, const std::filesystem::path& run
 bool Snapshots::after_step(const sim::Simulation& s, const StepEvent& event) {
   bool wrote = false;
   if (due(event.step, membranes_every_, event.last)) membranes_.write(event.step, event.t, s.capsules()), wrote = true;
-  if (fields_ && due(event.step, fields_every_, event.last))
-    fields_->write(event.step, event.t, s.flow(), s.viscosity().centre), wrote = true;
+  if (fields_ && due(event.step, fields_every_, event.last)) {
+    const auto o = s.output_fields();  // on MPI slabs: gathered on this rank (0)
+    fields_->write(event.step, event.t, o.flow, o.viscosity_centres);
+    wrote = true;
+  }
   return wrote;
 }
 

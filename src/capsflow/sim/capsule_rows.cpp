@@ -1,9 +1,11 @@
-// The per-capsule diagnostics behind capsules.csv (Simulation::capsule_rows, docs/output.md)
-// and the fluid's behind fluid.csv.
+// The per-capsule diagnostics behind capsules.csv (Simulation::capsule_rows, docs/output.md),
+// the fluid's behind fluid.csv, and the fields of a fluid snapshot.
 #include <algorithm>
 #include <cmath>
 #include <variant>
 
+#include "capsflow/core/mpi_session.hpp"
+#include "capsflow/fluid/slab.hpp"
 #include "capsflow/fluid/slab_diagnostics.hpp"
 #include "capsflow/membrane/element_strain.hpp"
 #include "capsflow/sim/capsule_loop.hpp"
@@ -36,6 +38,30 @@ fluid::FluidDiagnostics Simulation::fluid_diagnostics() const {
   command(Command::diagnose);
   if (slab_) return fluid::diagnose_slabs(grid_, slab_->slab(), slab_->communicator(), slab_->flow(), base_, t_);
   return fluid::diagnose(grid_, flow(), base_, t_);
+}
+
+Simulation::OutputFields Simulation::output_fields() const {
+  if (!slab_) return {flow(), mu_.centre};
+  command(Command::gather_fields);
+  using fluid::Location;
+  const fluid::Slab& s = slab_->slab();
+  const MPI_Comm comm = slab_->communicator();
+  const fluid::FlowField& part = slab_->flow();
+  const bool root = mpi_rank(comm) == 0;
+  if (root && gathered_flow_.p.empty()) {
+    gathered_flow_ = fluid::FlowField(grid_);
+    unit_viscosity_.assign(grid_.size(Location::centre), 1.0);
+  }
+  // Gathered level by level in grid order (fluid::gather_whole), copied into the whole field.
+  const auto gather = [&](Location l, const fluid::RealArray& from, fluid::RealArray& into) {
+    fluid::gather_whole(grid_, s, comm, l, from, gather_buffer_);
+    if (root) std::copy(gather_buffer_.begin(), gather_buffer_.end(), into.begin());
+  };
+  gather(Location::x_face, part.u.x, gathered_flow_.u.x);
+  gather(Location::y_face, part.u.y, gathered_flow_.u.y);
+  gather(Location::z_face, part.u.z, gathered_flow_.u.z);
+  gather(Location::centre, part.p, gathered_flow_.p);
+  return {gathered_flow_, unit_viscosity_};
 }
 
 // One thread per capsule (sim/capsule_loop.hpp), each with its own jets. Each row depends on its

@@ -27,7 +27,18 @@ enum class RankRole {
   leader,   // rank 0 makes them and the other ranks follow (follow_rank_zero)
 };
 
-enum class Command : int { construct = 1, step, diagnose, save_checkpoint, save_spare, restore, retry, end, finish };
+enum class Command : int {
+  construct = 1,
+  step,
+  diagnose,
+  save_checkpoint,
+  save_spare,
+  restore,
+  retry,
+  end,
+  finish,
+  gather_fields,  // the whole flow on rank 0 for a fluid snapshot (Simulation::output_fields)
+};
 
 void send_command(MPI_Comm comm, Command c);  // rank 0
 Command receive_command(MPI_Comm comm);       // the other ranks

@@ -175,6 +175,15 @@ class Simulation {
 
   fluid::FluidDiagnostics fluid_diagnostics() const;
   std::vector<CapsuleRow> capsule_rows() const;
+  // The whole flow and the viscosity at the cell centres, for a fluid snapshot. On MPI slabs a
+  // collective call: rank 0 gets the whole fields gathered into buffers of its own (sized on the
+  // first call), the other ranks empty ones; the viscosity is then 1 everywhere (slabs run
+  // lambda = 1 only). On the whole grid, flow() and viscosity().centre themselves.
+  struct OutputFields {
+    const fluid::FlowField& flow;
+    const fluid::RealArray& viscosity_centres;
+  };
+  OutputFields output_fields() const;
   // Volume of each capsule's limit surface at t = 0 [a^3].
   const std::vector<double>& initial_volumes() const { return initial_volume_; }
 
@@ -235,6 +244,10 @@ class Simulation {
   std::unique_ptr<IndicatorBuilder> indicator_;                       // only when lambda != 1
   fluid::RealArray indicator_field_, viscosity_excess_;               // I_c; sum_c (lambda_c - 1) I_c
   fluid::ViscosityField mu_;
+  // On slabs, rank 0's whole fields for output_fields() (empty until the first snapshot).
+  mutable fluid::FlowField gathered_flow_;
+  mutable fluid::RealArray unit_viscosity_;
+  mutable std::vector<double> gather_buffer_;
   int krylov_last_ = 0, krylov_max_ = 0;
   long krylov_total_ = 0;
   ib::Lattice lattice_[3];

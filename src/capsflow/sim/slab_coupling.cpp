@@ -25,7 +25,6 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
     if (cfg.capsules[c].viscosity_ratio != 1.0)
       refuse("capsule[" + std::to_string(c) + "].viscosity_ratio = " + std::to_string(cfg.capsules[c].viscosity_ratio));
   if (cfg.flow.drive == config::DriveChoice::flow_rate) refuse("flow.drive = \"flow_rate\"");
-  if (cfg.output.fields_every > 0) refuse("output.fields_every = " + std::to_string(cfg.output.fields_every) + " (fluid snapshots)");
   // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
   const auto& n = cfg.grid.cells;
   fluid::Slab::check_split(static_cast<int>(n[1]), static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[2] / 2 + 1),
