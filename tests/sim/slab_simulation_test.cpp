@@ -11,6 +11,7 @@
 #include "capsflow/config/loader.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/core/mpi_session.hpp"
+#include "capsflow/fluid/base_flow.hpp"
 #include "capsflow/fluid/diagnostics.hpp"
 #include "capsflow/sim/simulation.hpp"
 #include "small_cases.hpp"
@@ -76,6 +77,27 @@ TEST(SlabSimulation, TheVelocityCorrections) {
 
 TEST(SlabSimulation, PoiseuilleAndTwoThreadsPerRank) {
   expect_same_steps(small({"flow.base=\"poiseuille\"", "capsule[0].center=[0.0, 1.3, 0.0]"}), 4, 2);
+}
+
+// flow.drive = "flow_rate": the pressure gradient that holds the flow rate, from the flow rate summed
+// level by level across the slabs, is the whole grid's bit for bit, and so are the capsule and the
+// row of fluid.csv, in Stokes flow and at Re = 0.001; the flow rate is held to round-off. Catches: a flow rate of this rank's
+// levels only, the response added at the wrong levels, a control left at Stokes coefficients.
+TEST(SlabSimulation, AHeldFlowRate) {
+  for (const char* re : {"flow.Re=0.0", "flow.Re=0.001"}) {
+    SCOPED_TRACE(re);
+    const auto cfg = small({"flow.base=\"poiseuille\"", "flow.drive=\"flow_rate\"", re, "capsule[0].center=[0.0, 1.3, 0.0]"});
+    expect_same_steps(cfg, 4, 1);
+    sim::Simulation whole(cfg, 1);
+    sim::Simulation slabs(cfg, 1, std::nullopt, MPI_COMM_WORLD);
+    for (int n = 0; n < 3; ++n) {
+      whole.step();
+      slabs.step();
+      ASSERT_EQ(whole.base().drive, slabs.base().drive) << "step " << n + 1;
+    }
+    EXPECT_NE(whole.base().drive, fluid::BaseFlow::poiseuille(cfg.domain.size[1]).drive);  // the capsule changed it
+    EXPECT_NEAR(slabs.fluid_diagnostics().flow_rate, *slabs.held_flow_rate(), 1e-12 * *slabs.held_flow_rate());
+  }
 }
 
 TEST(SlabSimulation, APairAcrossSlabBoundaries) {

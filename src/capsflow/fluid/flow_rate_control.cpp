@@ -33,14 +33,18 @@ void FlowRateControl::set_coefficients(double alpha, double beta) {
 
 // The flow rate of fluid.csv (diagnostics.hpp), so that it reports the target to round-off.
 double FlowRateControl::correct(StaggeredVector& u, double target) const {
-  const Grid& g = grid_;
-  const double dG = (target - flow_rate(g, u)) / q_r_;
-  for (int j = 0; j < g.ny; ++j) {
-    double* p = u.x.data() + g.index(j, 0, 0);
-    const double add = dG * r_[j];
-    for (std::size_t k = 0; k < g.plane(); ++k) p[k] += add;
-  }
+  const double dG = drive_change(flow_rate(grid_, u), target);
+  add_response(u.x, 0, grid_.ny, dG);
   return dG;
+}
+
+void FlowRateControl::add_response(RealArray& ux, int first, int levels, double dG) const {
+  const std::size_t plane = grid_.plane();
+  for (int j = 0; j < levels; ++j) {
+    double* p = ux.data() + static_cast<std::size_t>(j) * plane;
+    const double add = dG * r_[static_cast<std::size_t>(first + j)];
+    for (std::size_t k = 0; k < plane; ++k) p[k] += add;
+  }
 }
 
 }  // namespace capsflow::fluid

@@ -29,6 +29,11 @@ class FlowRateControl {
 
   // Adds dG r to u.x so that flow_rate(u) = target; returns dG.
   double correct(StaggeredVector& u, double target) const;
+  // The two halves of correct(), for a flow held in slabs (slab_diagnostics.hpp): dG from the flow
+  // rate now, and dG r added to the levels [first, first + levels) that `ux` (the x-velocity of
+  // those levels, in the whole field's layout) holds.
+  double drive_change(double flow_rate_now, double target) const { return (target - flow_rate_now) / q_r_; }
+  void add_response(RealArray& ux, int first, int levels, double dG) const;
 
   const std::vector<double>& response() const { return r_; }  // r at the centre levels
   double response_flow_rate() const { return q_r_; }          // Q(r) = sum_j hy r_j

@@ -34,4 +34,31 @@ FluidDiagnostics diagnose_slabs(const Grid& g, const Slab& s, MPI_Comm comm, con
   return diagnose_from(g, all, div, base, t);
 }
 
+SlabFlowRate::SlabFlowRate(const Grid& g, const Slab& s, MPI_Comm comm)
+    : grid_(g), nj_(s.nj), comm_(comm), mine_(static_cast<std::size_t>(s.nj)), all_(static_cast<std::size_t>(g.ny)) {
+  const int ranks = mpi_size(comm);
+  counts_.resize(static_cast<std::size_t>(ranks));
+  offsets_.assign(static_cast<std::size_t>(ranks), 0);
+  for (int q = 0; q < ranks; ++q) {
+    const ItemRange l = s.levels_of(g, q);
+    counts_[q] = static_cast<int>(l.end - l.begin);
+    offsets_[q] = static_cast<int>(l.begin);
+  }
+}
+
+double SlabFlowRate::of(const StaggeredVector& u) const {
+  const std::size_t plane = grid_.plane();
+  for (int j = 0; j < nj_; ++j) {  // as flow_rate: each level's sum in plane order
+    const double* p = u.x.data() + static_cast<std::size_t>(j) * plane;
+    double t = 0;
+    for (std::size_t q = 0; q < plane; ++q) t += p[q];
+    mine_[static_cast<std::size_t>(j)] = t;
+  }
+  mpi_check(MPI_Allgatherv(mine_.data(), nj_, MPI_DOUBLE, all_.data(), counts_.data(), offsets_.data(), MPI_DOUBLE, comm_),
+            "MPI_Allgatherv (flow rate)");
+  double sum = 0;
+  for (double t : all_) sum += t;
+  return sum / static_cast<double>(plane) * grid_.hy;
+}
+
 }  // namespace capsflow::fluid

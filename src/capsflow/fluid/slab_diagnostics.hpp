@@ -15,4 +15,20 @@ namespace capsflow::fluid {
 FluidDiagnostics diagnose_slabs(const Grid& g, const Slab& s, MPI_Comm comm, const FlowField& f, const BaseFlow& base,
                                 double t);
 
+// The flow rate per unit span of a slab field, bitwise diagnostics.hpp's flow_rate of the whole
+// field (each level's sum on its owner, the levels added in order on every rank), for the held flow
+// rate (flow_rate_control.hpp) in the step: the buffers are sized at construction. Collective.
+class SlabFlowRate {
+ public:
+  SlabFlowRate(const Grid& g, const Slab& s, MPI_Comm comm);
+  double of(const StaggeredVector& u) const;  // [shear rate a^2]
+
+ private:
+  Grid grid_;
+  int nj_ = 0;
+  MPI_Comm comm_;
+  mutable std::vector<double> mine_, all_;
+  std::vector<int> counts_, offsets_;
+};
+
 }  // namespace capsflow::fluid

@@ -157,7 +157,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   if (cfg.flow.drive == config::DriveChoice::flow_rate) {
     if (variable) throw ConfigError("flow.drive = \"flow_rate\" needs viscosity_ratio = 1 in every capsule");
     held_flow_rate_ = base_.laminar_flow_rate(grid_);
-    if (ns_) flow_rate_control_.emplace(grid_, cfg.flow.Re / dt_, viscous_implicitness(cfg, dt_));
+    if (cfg.flow.Re > 0) flow_rate_control_.emplace(grid_, cfg.flow.Re / dt_, viscous_implicitness(cfg, dt_));
     else flow_rate_control_.emplace(grid_, 0.0, 1.0);
   }
   if (variable) {
@@ -292,6 +292,7 @@ void Simulation::build_viscosity() {
 void Simulation::solve_fluid() {
   if (slab_) {
     slab_->solve(base_);
+    if (flow_rate_control_) base_.drive += slab_->hold_flow_rate(*flow_rate_control_, held_flow_rate_);
     return;
   }
   if (!indicator_) {
@@ -376,7 +377,8 @@ void Simulation::apply_substeps(int m) {
   const double h = dt_ / m;
   if (ns_) ns_->set_time_step(h, viscous_implicitness(cfg_, h));
   if (slab_ && slab_->navier_stokes()) slab_->navier_stokes()->set_time_step(h, viscous_implicitness(cfg_, h));
-  if (ns_ && flow_rate_control_) flow_rate_control_->set_coefficients(cfg_.flow.Re / h, viscous_implicitness(cfg_, h));
+  if (cfg_.flow.Re > 0 && flow_rate_control_)  // whole grid or slabs
+    flow_rate_control_->set_coefficients(cfg_.flow.Re / h, viscous_implicitness(cfg_, h));
 }
 
 std::optional<double> Simulation::held_flow_rate() const {

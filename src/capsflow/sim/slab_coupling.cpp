@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "capsflow/core/error.hpp"
@@ -24,7 +25,6 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
   for (std::size_t c = 0; c < cfg.capsules.size(); ++c)
     if (cfg.capsules[c].viscosity_ratio != 1.0)
       refuse("capsule[" + std::to_string(c) + "].viscosity_ratio = " + std::to_string(cfg.capsules[c].viscosity_ratio));
-  if (cfg.flow.drive == config::DriveChoice::flow_rate) refuse("flow.drive = \"flow_rate\"");
   // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
   const auto& n = cfg.grid.cells;
   fluid::Slab::check_split(static_cast<int>(n[1]), static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[2] / 2 + 1),
@@ -53,6 +53,7 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
     fluid::set_laminar(grid, stokes_->slab(), base, flow_);  // the flow before the first solve
   }
   const fluid::Slab& s = slab();
+  if (cfg.flow.drive == config::DriveChoice::flow_rate) flow_rate_.emplace(grid, s, comm);
   force_ = fluid::slab_vector(grid, s);
   if (full_) tangential_field_ = fluid::slab_vector(grid, s);
   const int halo = static_cast<int>(std::ceil(ib::support_half_width(cfg.ib.kernel))) + 1;
@@ -186,6 +187,15 @@ void SlabCoupling::add_kink_terms(const std::vector<std::vector<Vec3>>& normals,
 void SlabCoupling::solve(const fluid::BaseFlow& base) {
   if (ns_) ns_->step(force_);
   else stokes_->solve(force_, flow_, base);
+}
+
+double SlabCoupling::hold_flow_rate(const fluid::FlowRateControl& control, double target) {
+  if (!flow_rate_) throw std::logic_error("SlabCoupling::hold_flow_rate without flow.drive = \"flow_rate\"");
+  fluid::StaggeredVector& u = flow().u;
+  const double dG = control.drive_change(flow_rate_->of(u), target);
+  const fluid::Slab& s = slab();
+  control.add_response(u.x, s.j0, s.nj, dG);
+  return dG;
 }
 
 void SlabCoupling::interpolate(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>*>& out,

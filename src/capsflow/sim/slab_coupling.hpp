@@ -21,7 +21,7 @@
 // Every velocity correction: smoothing (the sharpened field on the halo's levels) and full (the
 // tangential forces spread, their halo, g_I interpolated by the owners and reduced).
 // Not on slabs yet (UnsupportedError naming the key, before anything is allocated): a viscosity
-// contrast (viscosity_ratio != 1), flow.drive = "flow_rate", fluid snapshots. Memory: the capsules and the marker weights are on every rank.
+// contrast (viscosity_ratio != 1). Memory: the capsules and the marker weights are on every rank.
 #include <mpi.h>
 
 #include <array>
@@ -33,8 +33,10 @@
 #include "capsflow/config/config.hpp"
 #include "capsflow/core/vec3.hpp"
 #include "capsflow/fluid/base_flow.hpp"
+#include "capsflow/fluid/flow_rate_control.hpp"
 #include "capsflow/fluid/grid.hpp"
 #include "capsflow/fluid/slab.hpp"
+#include "capsflow/fluid/slab_diagnostics.hpp"
 #include "capsflow/fluid/slab_halo.hpp"
 #include "capsflow/fluid/slab_navier_stokes.hpp"
 #include "capsflow/fluid/slab_stokes.hpp"
@@ -71,6 +73,10 @@ class SlabCoupling {
               const std::vector<std::string>& names, const std::vector<const std::vector<Vec3>*>& forces,
               const std::array<double, 3>& drive);
   void solve(const fluid::BaseFlow& base);
+  // flow.drive = "flow_rate": after solve(), the pressure-gradient change dG that brings the flow
+  // rate back to `target`, added to this rank's levels as fluid::FlowRateControl::correct does on the
+  // whole grid (bitwise the same: the flow rate is fluid::SlabFlowRate's). Returns dG. Collective.
+  double hold_flow_rate(const fluid::FlowRateControl& control, double target);
   // ib.velocity_correction = "full": g_I = J S (P_t F)(X_I) at every marker on every rank, from the
   // markers' tangential forces spread onto this rank's levels, the halo and the owners'
   // interpolation, as in spread() and interpolate() (sim/marker_velocity.hpp). Collective.
@@ -120,6 +126,7 @@ class SlabCoupling {
   fluid::StaggeredVector force_;
   ib::SpreadRecord spread_record_;  // what force_ holds since the last spread (only spreading writes it)
   fluid::FlowField flow_;                          // Stokes flow's
+  std::optional<fluid::SlabFlowRate> flow_rate_;   // flow.drive = "flow_rate"
   std::array<std::optional<fluid::SlabHalo>, 3> halo_;  // of u, v, w
   std::array<fluid::RealArray, 3> ghosted_, sharpened_;
   bool smoothing_;         // ib.velocity_correction = "smoothing" (or "full", which includes it)
