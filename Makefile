@@ -5,8 +5,8 @@
 #   make test-sanitize  unit, restart and kill tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make docs           regenerate docs/config-reference.md from the schema
 #   make bench          build and run the benchmarks (results: build/release/bench/*.json)
-#   make validate       the validation runs against the literature (docs/validation.md; ~1.5-2 h on 2 cores,
-#                       of which the ib_order group is ~45 min at 2 threads)
+#   make validate       the validation runs against the literature (docs/validation.md; ~3-4 h on 2 cores,
+#                       of which the ib_order group is ~45 min at 2 threads and the pairs group ~1 h)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 EXE  := build/release/apps/capsflow/capsflow
 

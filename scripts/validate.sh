@@ -2,8 +2,8 @@
 # make validate: the validation runs of docs/validation.md (single capsules,
 # coupling issue items 1-4; pairs, issue #20 item 4), then their report and figures.
 #
-#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda pairs pairs_fine
-#                                      (default: all but pairs_fine)
+#   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda pairs rbc_fine pairs_fine
+#                                      (default: all but rbc_fine and pairs_fine)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
 #   FIG8_CORRECTIONS="smoothing full" scripts/validate.sh fig8   also with the velocity corrections
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
@@ -75,6 +75,13 @@ pair_figures() {
     dirs+=("$ROOT/pair_rbc_y0_$y")
   done
   $py tools/plot_trajectories.py -o "$fig/pair_trajectories_rbc_Ly10.png" "${dirs[@]}" || true
+  # Fig. 18: the pair just above the reversing range, where the shift jumps, with a membrane snapshot
+  # every shear time (dt = 0.0125: every 80 steps) through the encounter.
+  run pair_rbc_collision examples/pair_rbc.toml --set "capsule[0].center=[-5.0,0.36,0.0]" \
+    --set "capsule[1].center=[5.0,-0.36,0.0]" --set time.dt=0.0125 --set time.max_volume_change=0.1 \
+    --set time.t_end=30.0 --set output.membranes_every=80
+  [[ -d "$ROOT/pair_rbc_collision/capsules" ]] && $py tools/plot_shapes.py "$ROOT/pair_rbc_collision" \
+    --step 1040 --step 1200 --step 1360 --step 1440 --step 1520 --step 1680 --out "$fig/pair_rbc_collision.png"
   # Figs. 14 and 17: y0c against Ly (resumable campaigns of their own; docs/campaigns.md).
   for c in pair_bifurcation_fig14 pair_bifurcation_rbc; do
     "$EXE" bifurcate "examples/$c.toml" --out "$ROOT/$c" > "$ROOT/$c.stdout" 2>&1 || echo "validate: $c did not converge everywhere (see $ROOT/$c/bifurcation.csv)"
@@ -124,20 +131,27 @@ for g in "${groups[@]}"; do
             --set time.t_end=1.0 --set capsule[0].viscosity_ratio=5.0 --set "ib.velocity_correction=\"$v\""
         done
       done ;;
-    pairs)  # issue #20 item 4: the paper's Figs. 13-17 at h = a/4 (docs/pairs.md), about 1.5 h on 2 cores
+    pairs)  # issue #20 item 4: the paper's Figs. 13-18 at h = a/4 (docs/pairs.md), about 1 h on 2 idle cores
       pair_figures ;;
+    rbc_fine)  # issue #20 item 3: Fig. 11's two cases at h = a/6 and 5120 elements (~40 and ~60 min of one core)
+      for c in "0.2 2.0 80.0" "1.4 7.0 40.0"; do
+        read -r G lam tend <<< "$c"
+        run "rbc_fine_G${G}_lambda$lam" examples/rbc_swinging.toml --set "capsule[0].G=$G" \
+          --set "capsule[0].viscosity_ratio=$lam" --set "time.t_end=$tend" --set "grid.cells=[60,48,48]" \
+          --set capsule[0].level=4 --set output.every=30 --set output.membranes_every=600
+      done ;;
     pairs_fine)  # issue #20 item 4: pair outcomes near the thresholds again at h = a/6 and 5120 elements (~10 min each)
-      local_fine=(--set "grid.cells=[120,60,60]" --set capsule[0].level=4 --set capsule[1].level=4 --set time.dt=0.008
-                  --set time.max_volume_change=0.1)
-      for y in 0.25 0.29; do  # spheres, G = 0.2, Ly = 10a: reversing / crossing either side of y0c = 0.27 at h = a/4
-        run "pair_fine_sphere_y0_$y" examples/pair_spheres.toml "${local_fine[@]}" \
+      fine=(--set "grid.cells=[120,60,60]" --set capsule[0].level=4 --set capsule[1].level=4 --set time.dt=0.008
+            --set time.max_volume_change=0.1)
+      for y in 0.3 0.34 0.36 0.4; do  # red cells, G = 0.05: the rotation the paper has at 0.3, the jump at 0.36
+        run "pair_fine_rbc_y0_$y" examples/pair_rbc.toml "${fine[@]}" \
           --set "capsule[0].center=[-5.0,$y,0.0]" --set "capsule[1].center=[5.0,-$y,0.0]"
       done
-      for y in 0.3 0.34 0.36 0.4; do  # red cells, G = 0.05: the rotation the paper has at 0.3, the jump at 0.36
-        run "pair_fine_rbc_y0_$y" examples/pair_rbc.toml "${local_fine[@]}" \
+      for y in 0.25 0.29; do  # spheres, G = 0.2, Ly = 10a: reversing / crossing either side of y0c = 0.27 at h = a/4
+        run "pair_fine_sphere_y0_$y" examples/pair_spheres.toml "${fine[@]}" \
           --set "capsule[0].center=[-5.0,$y,0.0]" --set "capsule[1].center=[5.0,-$y,0.0]"
       done ;;
-    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order, ib_lambda, pairs, pairs_fine)" >&2; exit 2 ;;
+    *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order, ib_lambda, pairs, rbc_fine, pairs_fine)" >&2; exit 2 ;;
   esac
 done
 
