@@ -8,9 +8,9 @@
 #include <map>
 
 #include "bifurcate_bisection.hpp"
+#include "capsflow/analysis/trajectory.hpp"
 #include "capsflow/config/config.hpp"
 #include "capsflow/config/loader.hpp"
-#include "capsflow/analysis/trajectory.hpp"
 #include "capsflow/config/value.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/io/json_reader.hpp"
@@ -57,6 +57,13 @@ std::string bifurcation_table(const BifurcationFile& bif, const std::vector<Seri
                        b.converged() ? "true" : "false", csv_cell(b.message()));
   }
   return out;
+}
+
+// The G of each curve: the file's list, or one curve at the base's G (nullopt).
+std::vector<std::optional<double>> series_G(const BifurcationFile& bif) {
+  std::vector<std::optional<double>> Gs(bif.G_values.begin(), bif.G_values.end());
+  if (Gs.empty()) Gs.emplace_back();
+  return Gs;
 }
 
 std::string series_label(const Series& s) {
@@ -173,9 +180,7 @@ BifurcationFile read_bifurcation_file(const fs::path& file, const std::optional<
   if (bif.heights.empty()) bif.heights.push_back(bif.size[1]);
   problems.throw_if_any(file);
   // Both ends of the bracket must be valid configurations at every height and G.
-  std::vector<std::optional<double>> Gs(bif.G_values.begin(), bif.G_values.end());
-  if (Gs.empty()) Gs.emplace_back();
-  for (const auto& G : Gs)
+  for (const auto& G : series_G(bif))
     for (double Ly : bif.heights)
       for (double y : {bif.y_low, bif.y_high}) {
         try {
@@ -221,10 +226,8 @@ CaseSpec bifurcation_case(const BifurcationFile& bif, double Ly, double y0, std:
 int run_bifurcate(const BifurcateOptions& opt) {
   BifurcationFile bif = read_bifurcation_file(opt.file, opt.out);
   if (opt.jobs) bif.common.jobs = *opt.jobs;
-  std::vector<std::optional<double>> Gs(bif.G_values.begin(), bif.G_values.end());
-  if (Gs.empty()) Gs.emplace_back();
   std::vector<Series> series;
-  for (const auto& G : Gs)
+  for (const auto& G : series_G(bif))
     for (double Ly : bif.heights)
       series.push_back({Ly, G,
                         Bisection(bif.y_low, bif.y_high, bif.tolerance, bif.max_evaluations, bif.reversing_outcomes,

@@ -3,8 +3,8 @@
 // the pair reverses, above it the pair crosses (Le & Tan 2014, Figs. 14, 17).
 // Which outcomes count as "below" and "above" is a parameter: tumbling red
 // cells also orbit each other (`rotation`, the paper's Fig. 15 at y0 = 0.3 a)
-// between the reversing and the crossing offsets, and Fig. 17's y0c is then
-// the lower edge of the crossing range.
+// between the reversing and the crossing offsets; the paper's Fig. 17 counts
+// such an orbit with the crossings (y0c is then the upper edge of reversing).
 // Kept apart from the runs: it only asks for outcomes at offsets and is
 // told them, so it is tested on a stub outcome function, and the runner can
 // evaluate several channel heights at once.
