@@ -143,3 +143,4 @@ set_tests_properties(tools.ib_order_report PROPERTIES LABELS unit)
 
 capsflow_mpi_test(test_slab_transfer sim.slab_transfer SOURCES sim/slab_transfer_test.cpp LIBS capsflow_sim)
 capsflow_mpi_test(test_slab_simulation sim.slab_simulation SOURCES sim/slab_simulation_test.cpp LIBS capsflow_sim)
+capsflow_mpi_test(test_capsule_owners sim.capsule_owners SOURCES sim/capsule_owners_test.cpp LIBS capsflow_sim)

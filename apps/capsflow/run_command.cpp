@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "capsflow/config/config.hpp"
 #include "capsflow/config/loader.hpp"
@@ -16,6 +18,7 @@
 #include "capsflow/fluid/pure_fluid.hpp"
 #include "capsflow/io/checkpoint.hpp"
 #include "capsflow/driver/run_loop.hpp"
+#include "capsflow/sim/marker_phase.hpp"
 #include "capsflow/sim/simulation.hpp"
 #include "capsflow/io/appended_file.hpp"
 #include "capsflow/io/progress.hpp"
@@ -146,9 +149,13 @@ void log_ranks(io::RunLog& log, const sim::Simulation& s, int threads) {
   const sim::SlabCoupling* slab = s.slab();
   if (slab == nullptr) return;
   const fluid::Slab& p = slab->slab();
+  // Each capsule's work is its centroid's rank's (sim/capsule_owners.hpp): the split at the start.
+  std::vector<int> owned(static_cast<std::size_t>(p.ranks), 0);
+  for (const auto& c : s.capsules()) ++owned[static_cast<std::size_t>(s.owners().owner_of_height(sim::mean_point(c.x).y))];
   log.write(fmt::format("MPI: {} ranks x {} OpenMP threads; the fluid in slabs of {} y-levels and {} x-z Fourier modes "
-                        "per rank (the last ranks fewer), every capsule on every rank (sim/slab_coupling.hpp)",
-                        p.ranks, threads, p.level_block, p.mode_block));
+                        "per rank (the last ranks fewer) (sim/slab_coupling.hpp); each capsule's forces, contact and "
+                        "corrections by the rank of its centroid's level, now {} capsules per rank (sim/capsule_owners.hpp)",
+                        p.ranks, threads, p.level_block, p.mode_block, fmt::join(owned, "/")));
 }
 
 void log_communication(io::RunLog& log, const sim::Simulation& s, double wall_seconds) {

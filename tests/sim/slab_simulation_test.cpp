@@ -50,6 +50,14 @@ void expect_same_steps(const config::Config& cfg, int steps, int threads) {
   EXPECT_EQ(a.max_divergence, b.max_divergence);
 }
 
+// Two spheres of 320 elements in the shear flow of an 8a box on 24^3 cells, centred at c0 and c1.
+config::Config sphere_pair(const std::string& c0, const std::string& c1) {
+  return config::build(config::load_string(
+      "[[capsule]]\n[[capsule]]\n", "a pair",
+      {"domain.size=[8.0, 8.0, 8.0]", "grid.cells=[24, 24, 24]", "time.t_end=1.0", "solver.fft_planning=\"estimate\"",
+       "capsule[0].level=2", "capsule[1].level=2", "capsule[0].center=" + c0, "capsule[1].center=" + c1}));
+}
+
 void expect_same_positions(const sim::Simulation& a, const sim::Simulation& b, const std::string& when) {
   for (std::size_t c = 0; c < a.capsules().size(); ++c)
     for (std::size_t i = 0; i < a.capsules()[c].x.size(); ++i)
@@ -102,12 +110,52 @@ TEST(SlabSimulation, AHeldFlowRate) {
 
 TEST(SlabSimulation, APairAcrossSlabBoundaries) {
   // Two spheres sheared past each other at y = -+0.6: each spans several slabs on 3-4 ranks.
-  const config::Config pair = config::build(config::load_string(
-      "[[capsule]]\n[[capsule]]\n", "a pair",
-      {"domain.size=[8.0, 8.0, 8.0]", "grid.cells=[24, 24, 24]", "time.t_end=1.0", "solver.fft_planning=\"estimate\"",
-       "capsule[0].level=2", "capsule[1].level=2", "capsule[0].center=[-1.5, 0.6, 0.0]",
-       "capsule[1].center=[1.5, -0.6, 0.0]"}));
-  expect_same_steps(pair, 4, 1);
+  expect_same_steps(sphere_pair("[-1.5, 0.6, 0.0]", "[1.5, -0.6, 0.0]"), 4, 1);
+}
+
+// The capsules owned by ranks (sim/capsule_owners.hpp): two spheres pressed together across the
+// slab boundary at y = 0, within the separation's gap and the repulsion's range from the start,
+// with the volume correction on. Each rank computes the forces, pushes, displacements and volume
+// correction of its own capsules only, and every rank ends every step with the bits of one
+// process: the control points, the forces and the rows' per-capsule records (energy, contact
+// force, the corrections' shifts). The pair drifts upwards in these steps and the upper sphere's
+// centroid crosses y = 0 at the third, so on 2 and 4 ranks (a slab boundary there) it changes owner. Catches: a result
+// computed by a non-owner left unshared, the separation's displacements applied on the owner only,
+// a neighbour missed because its samples were not computed on the owner's rank.
+TEST(SlabSimulation, CapsulesOwnedByRanksGiveTheBitsOfOneProcess) {
+  const config::Config pair = sphere_pair("[0.0, -0.006, 0.0]", "[0.3, -2.056, 0.0]");
+  sim::Simulation whole(pair, 1);
+  sim::Simulation slabs(pair, 1, std::nullopt, MPI_COMM_WORLD);
+  const int ranks = mpi_size(MPI_COMM_WORLD);
+  std::vector<int> owners_of_upper;
+  for (int n = 1; n <= 6; ++n) {
+    whole.step();
+    slabs.step();
+    expect_same_positions(whole, slabs, "step " + std::to_string(n));
+    for (std::size_t c = 0; c < 2; ++c)
+      for (std::size_t i = 0; i < whole.capsules()[c].F.size(); ++i)
+        for (int d = 0; d < 3; ++d)
+          ASSERT_EQ(whole.capsules()[c].F[i][d], slabs.capsules()[c].F[i][d]) << "step " << n << ", capsule " << c;
+    const auto a = whole.capsule_rows(), b = slabs.capsule_rows();
+    for (std::size_t c = 0; c < 2; ++c) {
+      EXPECT_EQ(a[c].energy, b[c].energy) << "step " << n << ", capsule " << c;
+      EXPECT_EQ(a[c].max_force, b[c].max_force);
+      EXPECT_EQ(a[c].contact_force, b[c].contact_force);
+      EXPECT_EQ(a[c].volume_shift, b[c].volume_shift);
+      EXPECT_EQ(a[c].contact_shift, b[c].contact_shift);
+    }
+    // Every capsule has one owner.
+    int owned = slabs.owners().owned();
+    MPI_Allreduce(MPI_IN_PLACE, &owned, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    EXPECT_EQ(owned, 2);
+    owners_of_upper.push_back(slabs.owners().owner(0));
+  }
+  EXPECT_GT(whole.capsule_rows()[0].contact_shift, 0.0);   // the separation worked
+  EXPECT_GT(whole.capsule_rows()[0].contact_force, 0.0);   // and the repulsion
+  if (ranks == 2 || ranks == 4) {
+    EXPECT_EQ(owners_of_upper.front(), ranks / 2 - 1);  // its centroid below y = 0 at the start
+    EXPECT_EQ(owners_of_upper.back(), ranks / 2);       // above it later: the slab above owns it
+  }
 }
 
 // A checkpoint of the whole-grid run resumes on P ranks and one written on P ranks (on rank 0, the

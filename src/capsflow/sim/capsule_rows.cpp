@@ -79,7 +79,7 @@ CapsuleRow Simulation::capsule_row(std::size_t k, std::vector<subdivision::Surfa
   c.stencils->evaluate(c.x, jets);
   CapsuleRow r;
   r.shape = analysis::capsule_shape(*c.stencils, jets);
-  r.energy = c.forces->last_in_plane_energy() + c.forces->last_bending_energy();
+  r.energy = energy_[k];  // of the last force computation (its owner's on MPI slabs)
   for (const auto& f : c.F) r.max_force = std::max(r.max_force, norm(f));
   r.phase = unwrap_near(marker_angle(c.x[marker_[k]], r.shape.centroid), phase_[k]);
   for (const auto& j : jets) r.max_curvature = std::max(r.max_curvature, std::abs(subdivision::point_geometry(j).kappa_m));

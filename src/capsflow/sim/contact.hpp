@@ -53,6 +53,10 @@ struct SurfaceSamples {
 
   // Fills from limit-surface jets (positions and a1 x a2) and bins the points.
   void assign(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets);
+  // The same from the control points `x` (the position and first-derivative weights of the
+  // stencils only): bitwise what assign() gives from the jets of x, whose x, a1, a2 are these sums
+  // in the same order (subdivision/limit_evaluation.hpp).
+  void assign_control(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& x);
   // Box and bins from x as it is (filled by the caller), for samples covering `area` [a^2].
   void bin_samples(double area);
   // The sample nearest to p within distance `reach` [a]; -1 if none. `dist2`: its squared distance.

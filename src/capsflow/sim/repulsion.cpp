@@ -27,16 +27,34 @@ Repulsion::Repulsion(const config::RepulsionConfig& cfg, double h, double Lx, do
       Lz_(Lz),
       wall_edge_(0.5 * Ly - wall_layer) {}
 
-void Repulsion::find_neighbours(const std::vector<Capsule>& capsules) {
+void Repulsion::find_neighbours(const std::vector<Capsule>& capsules, const CapsuleOwners& owners) {
   const int n = static_cast<int>(capsules.size());
   for (int a = 0; a < n; ++a) {
     neighbours_[a].clear();  // keeps its capacity
-    if (n < 2) continue;
+    if (n < 2 || !owners.mine(a)) continue;
     for (int b = 0; b < n; ++b)
-      if (b != a)
+      if (b != a && (owners.mine(b) || wanted_[b]))  // (another rank's unwanted capsule has stale samples)
         for_each_close_image(lo_[a], hi_[a], samples_[b].lo, samples_[b].hi, Lx_, Lz_, range_,
                              [&](const Vec3& shift) { neighbours_[a].push_back({b, shift}); });
   }
+}
+
+// On slabs: the samples of the other ranks' capsules that may neighbour one of this rank's. The
+// limit surface lies in its control points' hull, so a capsule whose control-point box is farther
+// than range from every owned one's cannot be a neighbour (find_neighbours tests the samples' box,
+// which lies inside): the neighbour lists are those of one process.
+void Repulsion::sample_neighbours_of_owned(const std::vector<Capsule>& capsules, const CapsuleOwners& owners) {
+  const int n = static_cast<int>(capsules.size());
+  for (int b = 0; b < n; ++b) {
+    wanted_[b] = 0;
+    if (owners.mine(b)) continue;
+    for (int a = 0; a < n && !wanted_[b]; ++a)
+      if (owners.mine(a))
+        for_each_close_image(lo_[a], hi_[a], lo_[b], hi_[b], Lx_, Lz_, range_, [&](const Vec3&) { wanted_[b] = 1; });
+  }
+#pragma omp parallel for schedule(dynamic)
+  for (int b = 0; b < n; ++b)
+    if (wanted_[b]) samples_[b].assign_control(*capsules[b].stencils, capsules[b].x);
 }
 
 // F_p += A_p P(d) n_q against every neighbour (sim/repulsion.hpp); returns the total |push|.
@@ -75,7 +93,7 @@ double Repulsion::push_from_walls(Capsule& cap, int a) {
   return total;
 }
 
-void Repulsion::add(std::vector<Capsule>& capsules) {
+void Repulsion::add(std::vector<Capsule>& capsules, const CapsuleOwners& owners) {
   const int n = static_cast<int>(capsules.size());
   if (!active() || n == 0) return;
   if (static_cast<int>(samples_.size()) != n) {  // first call: size everything once
@@ -87,27 +105,33 @@ void Repulsion::add(std::vector<Capsule>& capsules) {
     area_.resize(n);
     force_on_.resize(n);
     pushed_of_.resize(n);
+    wanted_.resize(n);
   }
 #pragma omp parallel for schedule(dynamic) if (n > 1)
   for (int a = 0; a < n; ++a) {
     const Capsule& cap = capsules[a];
-    if (n > 1) samples_[a].assign(*cap.stencils, cap.forces->jets());  // a lone capsule only meets the walls
     lo_[a] = hi_[a] = cap.x[0];
     for (const auto& p : cap.x)
       for (int d = 0; d < 3; ++d) {
         lo_[a][d] = std::min(lo_[a][d], p[d]);
         hi_[a][d] = std::max(hi_[a][d], p[d]);
       }
+    if (!owners.mine(a)) continue;  // its owner pushes it
+    if (n > 1) samples_[a].assign(*cap.stencils, cap.forces->jets());  // a lone capsule only meets the walls
     mesh::vertex_areas(cap.mesh.faces, cap.x, area_[a]);  // A_p: a third of each control triangle at p [a^2]
   }
-  find_neighbours(capsules);
+  if (n > 1 && owners.distributed()) sample_neighbours_of_owned(capsules, owners);
+  find_neighbours(capsules, owners);
 #pragma omp parallel for schedule(dynamic) if (n > 1)
   for (int a = 0; a < n; ++a) {
     pushed_of_[a] = 0;
-    force_on_[a] = push_from_capsules(capsules[a], a) + push_from_walls(capsules[a], a);
+    force_on_[a] = owners.mine(a) ? push_from_capsules(capsules[a], a) + push_from_walls(capsules[a], a) : 0.0;
   }
   pushed_ = 0;
   for (long k : pushed_of_) pushed_ += k;
+  if (!owners.distributed()) return;
+  owners.share([](std::size_t) -> std::vector<Vec3>* { return nullptr; }, {&force_on_});
+  pushed_ = owners.sum(pushed_);
 }
 
 }  // namespace capsflow::sim

@@ -44,6 +44,7 @@
 
 #include "capsflow/config/config.hpp"
 #include "capsflow/sim/capsule.hpp"
+#include "capsflow/sim/capsule_owners.hpp"
 #include "capsflow/sim/contact.hpp"
 
 namespace capsflow::sim {
@@ -70,7 +71,11 @@ class Repulsion {
 
   // Adds the repulsive forces to every capsule's F. Call after the membrane
   // forces of this step (it uses each capsule's limit-surface jets from them).
-  void add(std::vector<Capsule>& capsules);
+  // On MPI slabs (sim/capsule_owners.hpp) only to the capsules this rank owns, from the samples of
+  // their neighbours computed here from the positions (assign_control: the same bits as from the
+  // jets their owners have); force_on() and pushed_points() are then every rank's (shared).
+  // Collective when `owners` is distributed.
+  void add(std::vector<Capsule>& capsules, const CapsuleOwners& owners = CapsuleOwners());
 
   // Of the last add(): the total |repulsive force| on each capsule
   // [mu shear rate a^2] (membrane and wall), and the number of control points pushed.
@@ -82,7 +87,8 @@ class Repulsion {
     int b;
     Vec3 shift;  // image of b [a]
   };
-  void find_neighbours(const std::vector<Capsule>& capsules);
+  void find_neighbours(const std::vector<Capsule>& capsules, const CapsuleOwners& owners);
+  void sample_neighbours_of_owned(const std::vector<Capsule>& capsules, const CapsuleOwners& owners);
   double push_from_capsules(Capsule& cap, int a);
   double push_from_walls(Capsule& cap, int a);
 
@@ -94,6 +100,7 @@ class Repulsion {
   std::vector<std::vector<double>> area_;  // control-point areas [a^2]
   std::vector<double> force_on_;
   std::vector<long> pushed_of_;
+  std::vector<char> wanted_;  // on slabs: another rank's capsule near one of this rank's
   long pushed_ = 0;
 };
 

@@ -51,31 +51,9 @@ void Separation::size_buffers(const std::vector<Capsule>& capsules) {
   for (std::size_t c = 0; c < n; ++c) sample(capsules[c], static_cast<int>(c));
 }
 
-// Positions and outward normals of the limit surface at the quadrature points (the x, x_1, x_2
-// weights of the stencils only), then the samples' box and bins.
-void Separation::sample(const Capsule& cap, int a) {
-  const auto& s = *cap.stencils;
-  const auto& verts = s.vertices();
-  const auto& wts = s.weights();
-  SurfaceSamples& out = samples_[a];
-  double area = 0;
-  for (int p = 0; p < s.point_count(); ++p) {
-    Vec3 x, a1, a2;
-    for (int k = s.begin(p); k < s.end(p); ++k) {
-      const double* N = &wts[6 * static_cast<std::size_t>(k)];
-      const Vec3& X = cap.x[verts[k]];
-      x += N[0] * X;
-      a1 += N[1] * X;
-      a2 += N[2] * X;
-    }
-    const Vec3 m = cross(a1, a2);
-    const double J = norm(m);
-    out.x[p] = x;
-    out.n[p] = m / J;
-    area += s.weight(p) * J;
-  }
-  out.bin_samples(area);
-}
+// Positions and outward normals of the limit surface at the quadrature points, then the samples'
+// box and bins.
+void Separation::sample(const Capsule& cap, int a) { samples_[a].assign_control(*cap.stencils, cap.x); }
 
 // Capsules whose control-point boxes come within min_gap of another's: only their limit surfaces
 // can (the limit surface lies in the convex hull of its control points, the weights being
@@ -99,10 +77,10 @@ void Separation::find_candidates(const std::vector<Capsule>& capsules) {
   }
 }
 
-void Separation::find_neighbours(int n) {
+void Separation::find_neighbours(int n, const CapsuleOwners& owners) {
   for (int a = 0; a < n; ++a) {
     neighbours_[a].clear();  // keeps its capacity
-    if (!near_[a]) continue;
+    if (!near_[a] || !owners.mine(a)) continue;
     for (int b = 0; b < n; ++b)
       if (b != a && near_[b])
         for_each_close_image(samples_[a].lo, samples_[a].hi, samples_[b].lo, samples_[b].hi, Lx_, Lz_, min_gap_,
@@ -162,7 +140,7 @@ bool Separation::wanted_displacement(const Capsule& cap, int a) {
   return any;
 }
 
-void Separation::apply(std::vector<Capsule>& capsules) {
+void Separation::apply(std::vector<Capsule>& capsules, const CapsuleOwners& owners) {
   const int n = static_cast<int>(capsules.size());
   moved_ = 0;
   sweeps_done_ = 0;
@@ -172,18 +150,26 @@ void Separation::apply(std::vector<Capsule>& capsules) {
   find_candidates(capsules);
   std::copy(near_.begin(), near_.end(), stale_.begin());
   for (int sweep = 0; sweep < sweeps_; ++sweep) {
+    // Every rank samples every moved candidate: a neighbour of another rank's capsule may be this
+    // rank's (cheaper than sending the samples: 3 of the 6 stencil weights per point).
 #pragma omp parallel for schedule(dynamic) if (n > 1)
     for (int a = 0; a < n; ++a)
       if (stale_[a]) sample(capsules[a], a);
-    find_neighbours(n);
+    find_neighbours(n, owners);
     bool any = false;
 #pragma omp parallel for schedule(dynamic) reduction(|| : any) if (n > 1)
     for (int a = 0; a < n; ++a) {
-      moving_[a] = wanted_displacement(capsules[a], a) ? 1 : 0;
+      smallest_of_[a] = min_gap_;
+      moving_[a] = owners.mine(a) && wanted_displacement(capsules[a], a) ? 1 : 0;
       any = any || moving_[a];
     }
     sweeps_done_ = sweep + 1;
-    smallest_gap_ = *std::min_element(smallest_of_.begin(), smallest_of_.end());
+    smallest_gap_ = owners.min(*std::min_element(smallest_of_.begin(), smallest_of_.end()));
+    if (owners.distributed()) {  // the owners' displacements to every rank
+      owners.combine_flags(moving_);
+      any = std::find(moving_.begin(), moving_.end(), 1) != moving_.end();
+      if (any) owners.share([this](std::size_t a) { return moving_[a] ? &dx_[a] : nullptr; });
+    }
     if (!any) break;
 #pragma omp parallel for schedule(dynamic) if (n > 1)
     for (int a = 0; a < n; ++a) {

@@ -35,6 +35,7 @@
 #include "capsflow/config/config.hpp"
 #include "capsflow/core/vec3.hpp"
 #include "capsflow/sim/capsule.hpp"
+#include "capsflow/sim/capsule_owners.hpp"
 #include "capsflow/sim/contact.hpp"
 
 namespace capsflow::sim {
@@ -56,7 +57,11 @@ class Separation {
   double wall_gap() const { return wall_gap_; }
 
   // Moves the control points of every capsule that is too close to another or to a wall.
-  void apply(std::vector<Capsule>& capsules);
+  // On MPI slabs (sim/capsule_owners.hpp) each rank finds the displacements of the capsules it
+  // owns; after each sweep the owners' displacements are shared and every rank moves every capsule
+  // alike, so the positions stay the same bits on every rank and those of one process. Collective
+  // when `owners` is distributed.
+  void apply(std::vector<Capsule>& capsules, const CapsuleOwners& owners = CapsuleOwners());
 
   // Of the last apply(): control points moved, sweeps done, and the smallest membrane gap
   // measured in its last sweep (min_gap when none was closer) [a].
@@ -76,7 +81,7 @@ class Separation {
   void sample(const Capsule& cap, int a);
   bool wanted_displacement(const Capsule& cap, int a);
   void find_candidates(const std::vector<Capsule>& capsules);
-  void find_neighbours(int n);
+  void find_neighbours(int n, const CapsuleOwners& owners);
 
   double min_gap_, wall_gap_;
   int sweeps_;

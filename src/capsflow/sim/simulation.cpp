@@ -140,6 +140,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
       slab_ = std::make_unique<SlabCoupling>(cfg, grid_, base_, comm, threads, planning, dt_, viscous_implicitness(cfg, dt_));
     }
   }
+  if (slab_) owners_ = CapsuleOwners(grid_, comm);
   if (cfg.flow.Re > 0 && !slab_) {
     ns_ = std::make_unique<fluid::NavierStokes>(grid_, cfg.flow.Re, dt_, threads, planning, viscous_implicitness(cfg, dt_),
                                                 base_);
@@ -172,6 +173,7 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     reference_jets_.emplace_back();
     c.stencils->evaluate(c.reference, reference_jets_.back());  // the stress-free state (sim/capsule.hpp)
     volume_.push_back(initial_volume_.back());
+    energy_.push_back(0.0);  // as the forces' record before their first compute
     marker_.push_back(choose_marker(c.x));
     phase_.push_back(marker_angle(c.x[marker_.back()], mean_point(c.x)));
   }
@@ -199,22 +201,33 @@ const fluid::FlowField& Simulation::flow() const {
 
 // Membrane forces of every capsule first: the repulsion needs all their limit surfaces. One
 // thread per capsule (sim/capsule_loop.hpp); the forces do not depend on the thread count (every
-// per-point and per-vertex sum has a fixed order: membrane/forces.cpp).
+// per-point and per-vertex sum has a fixed order: membrane/forces.cpp). On MPI slabs each rank
+// computes the capsules it owns (sim/capsule_owners.hpp) and then every rank gets their forces,
+// volumes and energies from the owners: the same bits as one process.
 void Simulation::compute_forces() {
   const int n = static_cast<int>(capsules_.size());
+  owners_.assign(capsules_);
   for_each_capsule(n, [this](int c) {
+    if (!owners_.mine(c)) return;
     try {
       capsules_[c].forces->compute(capsules_[c].x, capsules_[c].F);
       volume_[c] = subdivision::integrate(*capsules_[c].stencils, capsules_[c].forces->jets()).volume;
+      energy_[c] = capsules_[c].forces->last_in_plane_energy() + capsules_[c].forces->last_bending_energy();
     } catch (...) {
       force_errors_[c] = std::current_exception();  // (an exception may not leave a parallel region)
     }
   });
-  for (int c = 0; c < n; ++c) {  // in capsule order: the same first error for any thread count
-    if (force_errors_[c]) std::rethrow_exception(std::exchange(force_errors_[c], nullptr));
-    check_membrane(c);
+  for (int c = 0; c < n; ++c) {
+    if (!owners_.mine(c) || force_errors_[c]) continue;
+    try {
+      check_membrane(c);
+    } catch (...) {
+      force_errors_[c] = std::current_exception();
+    }
   }
-  repulsion_.add(capsules_);
+  owners_.throw_first(force_errors_);  // in capsule order: the same first error for any thread or rank count
+  repulsion_.add(capsules_, owners_);
+  owners_.share([this](std::size_t c) { return &capsules_[c].F; }, {&volume_, &energy_});
 }
 
 // The kernel weights of every marker at X^n once (ib/marker_transfer.hpp), then the three force
@@ -351,8 +364,8 @@ void Simulation::sub_step(double h) {
   solve_fluid();
   interpolate_velocities();
   advance_markers(h);
-  separation_.apply(capsules_);
-  volume_correction_.project(capsules_, initial_volume_);  // last: what the advance and the separation leaked
+  separation_.apply(capsules_, owners_);
+  volume_correction_.project(capsules_, initial_volume_, owners_);  // last: what the advance and the separation leaked
   track_markers();
 }
 

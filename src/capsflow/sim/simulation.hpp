@@ -48,6 +48,7 @@
 #include "capsflow/io/checkpoint.hpp"
 #include "capsflow/fluid/viscosity.hpp"
 #include "capsflow/sim/capsule.hpp"
+#include "capsflow/sim/capsule_owners.hpp"
 #include "capsflow/sim/indicator.hpp"
 #include "capsflow/sim/repulsion.hpp"
 #include "capsflow/sim/followers.hpp"
@@ -197,6 +198,8 @@ class Simulation {
   const fluid::ViscosityField& viscosity() const { return mu_; }
   const Repulsion& repulsion() const { return repulsion_; }
   const Separation& separation() const { return separation_; }
+  // Which rank did each capsule's work in the last step (every capsule this process's without MPI).
+  const CapsuleOwners& owners() const { return owners_; }
 
  private:
   CapsuleRow capsule_row(std::size_t k, std::vector<subdivision::SurfaceJet>& jets) const;  // of capsule k, evaluating into jets
@@ -256,6 +259,8 @@ class Simulation {
   VolumeCorrection volume_correction_;
   Separation separation_;
   std::vector<double> volume_;  // of each capsule's force surface at X^n [a^3]
+  std::vector<double> energy_;  // each capsule's membrane energy there, in-plane + bending [mu shear rate a^3]
+  CapsuleOwners owners_;        // which rank computes which capsule (every capsule this process's without MPI)
   std::optional<ib::MarkerTransfer> transfer_;  // the weights of every marker at X^n, for spreading and interpolation
   std::vector<const std::vector<Vec3>*> marker_sets_, force_sets_;  // per capsule: x and F (sized once)
   std::vector<std::vector<Vec3>*> velocity_sets_;                    // per capsule: U

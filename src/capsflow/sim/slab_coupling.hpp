@@ -2,9 +2,9 @@
 // The fluid and the immersed-boundary transfer of a step on MPI slabs (issue #16): what
 // sim::Simulation runs instead of the whole-grid fluid when it is given a communicator.
 //
-// Each rank holds its slab of the fluid (fluid/slab.hpp) and every capsule: the membrane forces,
-// the contact corrections and the advance are computed on every rank, identically (same input and
-// thread count, same bits). The coupling of a step:
+// Each rank holds its slab of the fluid (fluid/slab.hpp) and every capsule's control points, the
+// same bits on every rank; each capsule's forces and corrections are computed by its owner and
+// shared (sim/capsule_owners.hpp), the advance on every rank alike. The coupling of a step:
 //   spread       every rank locates every marker and spreads onto its own levels
 //                (ib::MarkerTransfer with level windows): each grid point gets the whole grid's
 //                sum, in the same (capsule, marker) order;
@@ -21,7 +21,7 @@
 // Every velocity correction: smoothing (the sharpened field on the halo's levels) and full (the
 // tangential forces spread, their halo, g_I interpolated by the owners and reduced).
 // Not on slabs yet (UnsupportedError naming the key, before anything is allocated): a viscosity
-// contrast (viscosity_ratio != 1). Memory: the capsules and the marker weights are on every rank.
+// contrast (viscosity_ratio != 1). Memory: the control points and the marker weights are on every rank.
 #include <mpi.h>
 
 #include <array>

@@ -20,11 +20,15 @@ void VolumeCorrection::reserve(const std::vector<Capsule>& capsules) {
   if (shift_.size() != n) shift_.assign(n, 0.0);
 }
 
-void VolumeCorrection::project(std::vector<Capsule>& capsules, const std::vector<double>& initial) {
+void VolumeCorrection::project(std::vector<Capsule>& capsules, const std::vector<double>& initial,
+                               const CapsuleOwners& owners) {
   const int n = static_cast<int>(capsules.size());
   if (!enabled_ || n == 0) return;
   if (jets_.size() != capsules.size() || shift_.size() != capsules.size()) reserve(capsules);
-  for_each_capsule(n, [&](int c) { project_one(c, capsules[c], initial[c]); });
+  for_each_capsule(n, [&](int c) {
+    if (owners.mine(c)) project_one(c, capsules[c], initial[c]);
+  });
+  owners.share([&](std::size_t c) { return &capsules[c].x; }, {&shift_});
 }
 
 // x_I += delta g_I with g = dV/dx at the current control points and delta = (V_0 - V)/|g|^2;

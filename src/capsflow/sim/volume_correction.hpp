@@ -23,6 +23,7 @@
 
 #include "capsflow/core/vec3.hpp"
 #include "capsflow/sim/capsule.hpp"
+#include "capsflow/sim/capsule_owners.hpp"
 
 namespace capsflow::sim {
 
@@ -36,7 +37,10 @@ class VolumeCorrection {
 
   // Moves every capsule's control points by delta g so that its limit surface has the volume
   // `initial[c]` [a^3] again (to second order). Nothing when the correction is off.
-  void project(std::vector<Capsule>& capsules, const std::vector<double>& initial);
+  // On MPI slabs (sim/capsule_owners.hpp) each rank corrects the capsules it owns, then every rank
+  // gets their control points and records from the owners. Collective when `owners` is distributed.
+  void project(std::vector<Capsule>& capsules, const std::vector<double>& initial,
+               const CapsuleOwners& owners = CapsuleOwners());
   // The same for capsule c alone.
   void project_one(std::size_t c, Capsule& cap, double initial);
 
