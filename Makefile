@@ -54,7 +54,7 @@ bench: build
 	/usr/bin/python3 bench/beside_busy_core.py
 
 # Validation against the literature (docs/validation.md): resumable, VALIDATE_GROUPS to pick groups,
-# VALIDATE_FULL=1 adds the 128^3 resolution of the Fig. 8 study. Report: runs/validate/report.md.
+# VALIDATE_FULL=1 adds the 128^3 resolution of the Fig. 8 study, VALIDATE_FULL=2 also 192^3. Report: runs/validate/report.md.
 validate: build
 	bash scripts/validate.sh $(VALIDATE_GROUPS)
 

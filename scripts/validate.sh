@@ -5,6 +5,7 @@
 #   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda pairs rbc_fine pairs_fine
 #                                      (default: all but rbc_fine and pairs_fine)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
+#   VALIDATE_FULL=2 scripts/validate.sh fig8    and 192^3 / 32768 (~6 h of one core per correction)
 #   FIG8_CORRECTIONS="smoothing full" scripts/validate.sh fig8   also with the velocity corrections
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
 #
@@ -102,15 +103,21 @@ for g in "${groups[@]}"; do
       done ;;
     fig8)  # item 2: the paper's Fig. 8 case (lambda = 2, G = 0.1, bending 0.01, Re = 0.01) at several resolutions
       res=("32 icosahedron 3" "48 octahedron 4" "64 icosahedron 4" "96 octahedron 5")
-      [[ "${VALIDATE_FULL:-0}" == "1" ]] && res+=("128 icosahedron 5")
+      [[ "${VALIDATE_FULL:-0}" -ge 1 ]] && res+=("128 icosahedron 5")
+      [[ "${VALIDATE_FULL:-0}" -ge 2 ]] && res+=("192 octahedron 6")  # the paper's finest, 32768 elements
       for r in "${res[@]}"; do
         read -r n base level <<< "$r"
+        # The step of every resolution is the advective limit 0.25 h / 5; at 192^3 the bending limit
+        # h^3 / kappa_B (1.41e-3) binds first and would nearly double the steps, but it is
+        # conservative by 2-3.5x (docs/coupling.md, "The time step"), so 192^3 takes the advective one too.
+        step=(); [[ $n == 192 ]] && step=(--set time.dt=0.0026041666666666665)
         run "fig8_$n" - --set "capsule[0].viscosity_ratio=2.0" --set flow.Re=0.01 --set time.t_end=5.0 \
-          --set "grid.cells=[$n,$n,$n]" --set "capsule[0].base=$base" --set "capsule[0].level=$level" --set output.every=8
+          --set "grid.cells=[$n,$n,$n]" --set "capsule[0].base=$base" --set "capsule[0].level=$level" --set output.every=8 \
+          "${step[@]}"
         for v in ${FIG8_CORRECTIONS:-}; do  # e.g. FIG8_CORRECTIONS="smoothing full" (docs/validation.md §2)
           run "fig8_${v}_$n" - --set "capsule[0].viscosity_ratio=2.0" --set flow.Re=0.01 --set time.t_end=5.0 \
             --set "grid.cells=[$n,$n,$n]" --set "capsule[0].base=$base" --set "capsule[0].level=$level" --set output.every=8 \
-            --set "ib.velocity_correction=\"$v\""
+            --set "ib.velocity_correction=\"$v\"" "${step[@]}"
         done
       done ;;
     ib_order)  # issue #20: the order of the steady D in h, per velocity correction, 32^3 - 96^3 / 5120
@@ -140,7 +147,7 @@ for g in "${groups[@]}"; do
           --set "capsule[0].viscosity_ratio=$lam" --set "time.t_end=$tend" --set "grid.cells=[60,48,48]" \
           --set capsule[0].level=4 --set output.every=30 --set output.membranes_every=600
       done ;;
-    pairs_fine)  # issue #20 item 4: pair outcomes near the thresholds again at h = a/6 and 5120 elements (~10 min each)
+    pairs_fine)  # issue #20 item 4: pair outcomes near the thresholds again at h = a/6 and 5120 elements (~10 min each), and Fig. 17
       fine=(--set "grid.cells=[120,60,60]" --set capsule[0].level=4 --set capsule[1].level=4 --set time.dt=0.008
             --set time.max_volume_change=0.1)
       for y in 0.3 0.34 0.36 0.4; do  # red cells, G = 0.05: the rotation the paper has at 0.3, the jump at 0.36
@@ -150,7 +157,11 @@ for g in "${groups[@]}"; do
       for y in 0.25 0.29; do  # spheres, G = 0.2, Ly = 10a: reversing / crossing either side of y0c = 0.27 at h = a/4
         run "pair_fine_sphere_y0_$y" examples/pair_spheres.toml "${fine[@]}" \
           --set "capsule[0].center=[-5.0,$y,0.0]" --set "capsule[1].center=[5.0,-$y,0.0]"
-      done ;;
+      done
+      # Fig. 17 at h = a/6: y0c of the red cells per G and Ly (36 runs, about 6 h of one core; resumable).
+      c=pair_bifurcation_rbc_fine
+      "$EXE" bifurcate "examples/$c.toml" --out "$ROOT/$c" > "$ROOT/$c.stdout" 2>&1 || echo "validate: $c did not converge everywhere (see $ROOT/$c/bifurcation.csv)"
+      /usr/bin/python3 tools/plot_bifurcation.py "$ROOT/$c/bifurcation.csv" -o "docs/figures/$c.png" || true ;;
     *) echo "validate: unknown group '$g' (sphere, sphere_fine, fig8, ib_order, ib_lambda, pairs, rbc_fine, pairs_fine)" >&2; exit 2 ;;
   esac
 done

@@ -227,6 +227,9 @@ TEST(CampaignExamples, AreValid) {
     EXPECT_EQ(fig14.G_values, (std::vector<double>{0.1, 0.2, 0.5}));
     const auto fig17 = read_bifurcation_file(examples / "pair_bifurcation_rbc.toml");  // biconcave cells: orbits above y0c
     EXPECT_EQ(fig17.crossing_outcomes, (std::vector<std::string>{"crossing", "rotation"}));
+    const auto fine = read_bifurcation_file(examples / "pair_bifurcation_rbc_fine.toml");  // the same at h = a/6
+    EXPECT_EQ(fine.G_values, fig17.G_values);
+    EXPECT_EQ(fine.crossing_outcomes, fig17.crossing_outcomes);
     ++checked;
   }
   if (checked == 0) GTEST_SKIP() << "the examples' base configurations are not in this tree yet";
