@@ -144,15 +144,9 @@ MembraneForces::MembraneForces(const subdivision::SurfaceStencils& stencils, int
     throw std::invalid_argument("MembraneForces: the thin shell needs a thickness > 0");
   point_in_plane_.resize(static_cast<std::size_t>(np));
   point_bending_.resize(static_cast<std::size_t>(np));
-  const auto& verts = s_.vertices();
-  entry_gradient_.resize(verts.size());
-  // Transpose the stencils: for each vertex its entries, in increasing order.
-  vertex_offset_.assign(static_cast<std::size_t>(vertex_count) + 1, 0);
-  for (int v : verts) ++vertex_offset_[v + 1];
-  for (int v = 0; v < vertex_count; ++v) vertex_offset_[v + 1] += vertex_offset_[v];
-  vertex_entries_.resize(verts.size());
-  std::vector<int> fill(vertex_offset_.begin(), vertex_offset_.end() - 1);
-  for (std::size_t k = 0; k < verts.size(); ++k) vertex_entries_[fill[verts[k]]++] = static_cast<int>(k);
+  entry_gradient_.resize(s_.vertices().size());
+  if (s_.vertex_count() != vertex_count)
+    throw std::invalid_argument("MembraneForces: the stencils were built for another number of control points");
 }
 
 // One parallel region for the whole evaluation (the surface, the per-point gradients, the gather
@@ -182,10 +176,12 @@ double MembraneForces::run(const std::vector<Vec3>& x, std::vector<Vec3>* F) {
       }
     }
     if (F != nullptr) {
+      const auto& offsets = s_.vertex_offsets();
+      const auto& entries = s_.vertex_entries();
 #pragma omp for schedule(static) nowait
       for (int v = 0; v < vertex_count_; ++v) {
         Vec3 sum;
-        for (int i = vertex_offset_[v]; i < vertex_offset_[v + 1]; ++i) sum += entry_gradient_[vertex_entries_[i]];
+        for (int i = offsets[v]; i < offsets[v + 1]; ++i) sum += entry_gradient_[entries[i]];
         (*F)[v] = -sum;
       }
     }

@@ -51,7 +51,6 @@ class MembraneForces {
   std::vector<subdivision::SurfaceJet> jets_;
   std::vector<double> point_in_plane_, point_bending_;
   std::vector<Vec3> entry_gradient_;
-  std::vector<int> vertex_offset_, vertex_entries_;  // stencil entries of each vertex, in entry order
   double in_plane_ = 0, bending_ = 0;
 };
 

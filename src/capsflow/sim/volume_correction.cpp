@@ -12,9 +12,11 @@ void VolumeCorrection::reserve(const std::vector<Capsule>& capsules) {
   const std::size_t n = capsules.size();
   jets_.resize(n);
   g_.resize(n);
+  entries_.resize(n);
   for (std::size_t c = 0; c < n; ++c) {
     capsules[c].stencils->evaluate(capsules[c].x, jets_[c]);  // sizes (and first-touches) the jets
     g_[c].resize(capsules[c].x.size());
+    entries_[c].resize(capsules[c].stencils->vertices().size());
   }
   // (apart: a state restored from before the first step has no records yet)
   if (shift_.size() != n) shift_.assign(n, 0.0);
@@ -38,9 +40,25 @@ void VolumeCorrection::project_one(std::size_t c, Capsule& cap, double initial) 
   if (c >= jets_.size() || c >= shift_.size()) return;  // never sized: reserve() first
   auto& jets = jets_[c];
   auto& g = g_[c];
-  cap.stencils->evaluate(cap.x, jets);
-  const double volume = subdivision::integrate(*cap.stencils, jets).volume;
-  subdivision::volume_gradient(*cap.stencils, jets, subdivision::mean_position(*cap.stencils, jets), g);
+  const subdivision::SurfaceStencils& s = *cap.stencils;
+  // One parallel region (issue #17: the single capsule's correction ran on one thread): the
+  // surface, then V and the origin on one thread (a serial sum: the same bits for any thread
+  // count), then the gradient gathered per vertex. Inside a loop over capsules the region is an
+  // inactive nested one, and all of it runs on the capsule's thread.
+  double volume = 0;
+  Vec3 origin;
+  jets.resize(static_cast<std::size_t>(s.point_count()));
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int p = 0; p < s.point_count(); ++p) jets[p] = s.evaluate_point(cap.x, p);
+#pragma omp single
+    {
+      volume = subdivision::integrate(s, jets).volume;
+      origin = subdivision::mean_position(s, jets);
+    }
+    subdivision::volume_gradient(s, jets, origin, g, entries_[c]);
+  }
   double g2 = 0;
   for (const auto& gi : g) g2 += dot(gi, gi);
   const double delta = g2 > 0 ? (initial - volume) / g2 : 0.0;

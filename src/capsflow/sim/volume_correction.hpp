@@ -18,7 +18,8 @@
 // then each step's own leak stayed in X^{n+1}, up to 0.12 % in the 74-cell run where cells press
 // on each other, and a cell the separation moved needed a second correction; docs/suspension.md.)
 // The cost: one limit evaluation per capsule and step beside the forces' one.
-// The displacement is the same for any thread count (each capsule by one thread).
+// The displacement is the same for any thread count (each capsule by one thread, a single one
+// by all of them with every sum in a fixed order).
 #include <vector>
 
 #include "capsflow/core/vec3.hpp"
@@ -52,6 +53,7 @@ class VolumeCorrection {
   bool enabled_;
   std::vector<std::vector<subdivision::SurfaceJet>> jets_;  // per capsule: the surface to correct
   std::vector<std::vector<Vec3>> g_;                        // per capsule: dV/dx_I, then delta g_I
+  std::vector<std::vector<Vec3>> entries_;                  // per capsule: the gradient's stencil-entry terms
   std::vector<double> shift_;
 };
 

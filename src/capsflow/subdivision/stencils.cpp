@@ -26,6 +26,14 @@ SurfaceStencils::SurfaceStencils(const mesh::TriMesh& mesh, Evaluation mode, Qua
     }
     subdivided_ += subdivided ? 1 : 0;
   }
+  // The transpose: for each vertex its entries, in increasing order.
+  const int nv = static_cast<int>(mesh.vertices.size());
+  vertex_offset_.assign(static_cast<std::size_t>(nv) + 1, 0);
+  for (int v : vertex_) ++vertex_offset_[v + 1];
+  for (int v = 0; v < nv; ++v) vertex_offset_[v + 1] += vertex_offset_[v];
+  vertex_entry_.resize(vertex_.size());
+  std::vector<int> fill(vertex_offset_.begin(), vertex_offset_.end() - 1);
+  for (std::size_t k = 0; k < vertex_.size(); ++k) vertex_entry_[fill[vertex_[k]]++] = static_cast<int>(k);
 }
 
 SurfaceJet SurfaceStencils::evaluate_point(const std::vector<Vec3>& control, int p) const {

@@ -34,6 +34,13 @@ class SurfaceStencils {
   int end(int p) const { return offset_[p + 1]; }
   const std::vector<int>& vertices() const { return vertex_; }
   const std::vector<double>& weights() const { return weight_; }  // 6 per entry
+  // The stencils transposed: the entries k with vertices()[k] == v are
+  // vertex_entries()[vertex_offsets()[v] .. vertex_offsets()[v + 1]), in increasing k. A sum
+  // over them in that order is the one a scatter over the points in order makes, bit for bit,
+  // and each vertex's sum is then one thread's (membrane/forces.cpp, the volume gradient).
+  int vertex_count() const { return static_cast<int>(vertex_offset_.size()) - 1; }
+  const std::vector<int>& vertex_offsets() const { return vertex_offset_; }
+  const std::vector<int>& vertex_entries() const { return vertex_entry_; }
 
   // Jets at every quadrature point (threaded; `out` is resized once).
   void evaluate(const std::vector<Vec3>& control, std::vector<SurfaceJet>& out) const;
@@ -46,6 +53,7 @@ class SurfaceStencils {
   int elements_ = 0, subdivided_ = 0;
   std::vector<int> offset_, vertex_;
   std::vector<double> weight_;
+  std::vector<int> vertex_offset_, vertex_entry_;  // the transpose (topology only: shared with the table)
 };
 
 }  // namespace capsflow::subdivision

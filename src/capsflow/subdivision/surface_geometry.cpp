@@ -56,18 +56,33 @@ Vec3 mean_position(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets
 
 void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, const Vec3& origin,
                      std::vector<Vec3>& g) {
-  std::fill(g.begin(), g.end(), Vec3{});
-  const auto& verts = s.vertices();
+  std::vector<Vec3> entries(s.vertices().size());
+  volume_gradient(s, jets, origin, g, entries);
+}
+
+void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, const Vec3& origin,
+                     std::vector<Vec3>& g, std::vector<Vec3>& entries) {
   const auto& wts = s.weights();
-  for (int p = 0; p < s.point_count(); ++p) {
+  const int np = s.point_count();
+#pragma omp for schedule(static)
+  for (int p = 0; p < np; ++p) {
     const auto& j = jets[p];
     const Vec3 x = j.x - origin;
     const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, x), t2 = cross(x, j.a1);
     const double w = s.weight(p) / 3.0;
     for (int k = s.begin(p); k < s.end(p); ++k) {
       const double* N = &wts[6 * static_cast<std::size_t>(k)];
-      g[verts[k]] += w * (N[0] * m + N[1] * t1 + N[2] * t2);
+      entries[k] = w * (N[0] * m + N[1] * t1 + N[2] * t2);
     }
+  }
+  const auto& offsets = s.vertex_offsets();
+  const auto& list = s.vertex_entries();
+  const int nv = static_cast<int>(g.size());
+#pragma omp for schedule(static)
+  for (int v = 0; v < nv; ++v) {
+    Vec3 sum;  // from 0 in entry order: the bits of g[v] += ... over the points in order
+    for (int i = offsets[v]; i < offsets[v + 1]; ++i) sum += entries[list[i]];
+    g[v] = sum;
   }
 }
 
