@@ -74,9 +74,14 @@ bool MarkerTransfer::locate_share(const std::vector<const std::vector<Vec3>*>& s
   bool any_outside = false;
   for_markers_of_thread(offset_, [&](std::size_t c, std::size_t i, std::size_t m) {
     const Vec3& X = (*sets[c])[i];
+    const bool far = X.y < locate_lo_ || X.y >= locate_hi_;  // (a NaN is not far: it fails below)
     bool out = false;
     for (int k = 0; k < 3; ++k)
       for (int u = 0; u < axes_[k].count; ++u) {
+        if (far && k != 1) {
+          stencils_[(m * 3 + k) * 2 + u].count = 0;  // no x or z support: it adds to no point, reads none
+          continue;
+        }
         bool inside = true;
         stencils_[(m * 3 + k) * 2 + u] = stencil_1d(axes_[k].distinct[u], kernel_, X[k], inside);
         out = out || !inside;

@@ -17,6 +17,7 @@
 // same for any thread count.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,15 @@ class MarkerTransfer {
   // lie in lattice d, in every marker's (capsule, marker) order, so each point gets the sum it gets
   // on the whole lattice, bitwise. Until called again, spread() and locate_and_spread() use them.
   void restrict_spreading_to(const std::array<LevelWindow, 3>& windows) { spread_window_ = windows; }
+  // Markers whose y lies outside [y_lo, y_hi) [a] get their y weights only, their x and z supports
+  // left empty: on MPI slabs the markers whose kernels cannot reach this rank's levels, which it
+  // neither spreads nor interpolates, so their x and z weights would be work for nothing. The
+  // wall check (the y support) is still made for every marker. Until called again, locate() and
+  // locate_and_spread() use it; by default no marker is left out.
+  void restrict_locating_to(double y_lo, double y_hi) {
+    locate_lo_ = y_lo;
+    locate_hi_ = y_hi;
+  }
   // interpolate() at the markers m with mine[m] != 0 only (markers numbered over all capsules in
   // order; the others are left as they are), from fields holding the rows of `windows`: the same
   // sums, bitwise, for each marker whose support lies in the windows. Throws NumericalError naming
@@ -133,6 +143,8 @@ class MarkerTransfer {
   std::vector<std::size_t> offset_;   // capsule c's markers are [offset_[c], offset_[c+1])
   std::vector<Stencil1D> stencils_;   // per marker, axis and distinct axis (2 slots)
   std::vector<char> outside_;         // per marker: some support reaches through a wall
+  double locate_lo_ = -std::numeric_limits<double>::infinity();  // markers located in full: y in [lo, hi)
+  double locate_hi_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace capsflow::ib

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -77,6 +78,12 @@ void SlabCoupling::spread(ib::MarkerTransfer& transfer, const std::vector<const 
                           const std::vector<std::string>& names, const std::vector<const std::vector<Vec3>*>& forces,
                           const std::array<double, 3>& drive) {
   transfer.restrict_spreading_to(own_windows());  // own levels only: not the copy of the face above
+  // Markers farther than the kernel's reach (plus a cell) from this rank's levels add nothing to
+  // them and are interpolated by another rank: their y weights only (the wall check).
+  const fluid::Slab& own = slab();
+  const double reach = (kernel_.half_width + 1.0) * grid_.hy, bottom = -0.5 * grid_.ly + own.j0 * grid_.hy;
+  if (own.nj > 0) transfer.restrict_locating_to(bottom - reach, bottom + own.nj * grid_.hy + reach);
+  else transfer.restrict_locating_to(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
   transfer.locate_and_spread(sets, names, forces, {force_.x.data(), force_.y.data(), force_.z.data()}, drive,
                              &spread_record_);
   // The rank that holds a marker's cell interpolates it: its halo holds the kernel's support.
