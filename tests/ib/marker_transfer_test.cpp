@@ -109,6 +109,41 @@ TEST(MarkerTransfer, BitwiseTheSameAsSpreadingAndInterpolatingFieldByField) {
   omp_set_num_threads(1);
 }
 
+// restrict_locating_to (MPI slabs): a marker outside the band spreads nothing, anywhere, and one
+// inside spreads exactly what it spreads without the band; a marker outside still gets its y
+// support (the wall check and the slabs' halo check read it). Catches a far marker that keeps its
+// x or z weights (it would add to the fields), a near one that loses them, and a band that drops
+// the y support.
+TEST(MarkerTransfer, AMarkerOutsideTheLocatingBandSpreadsNothing) {
+  const double Lx = 3.0, Ly = 2.0, Lz = 2.5;
+  const auto L = face_lattices(12, 10, 9, Lx, Ly, Lz);
+  const Markers m = markers(Lx, Ly, Lz);  // |y| < Ly/4
+  const double lo = -0.1, hi = 0.2;
+  Markers near = m;  // the markers in the band only (the others' forces zero)
+  std::size_t inside = 0, outside = 0;
+  for (std::size_t c = 0; c < m.x.size(); ++c)
+    for (std::size_t i = 0; i < m.x[c].size(); ++i) {
+      const bool in = m.x[c][i].y >= lo && m.x[c][i].y < hi;
+      if (!in) near.F[c][i] = Vec3{};
+      (in ? inside : outside) += 1;
+    }
+  ASSERT_GT(inside, 5u);
+  ASSERT_GT(outside, 5u);
+  MarkerTransfer whole(L, Kernel::peskin4), band(L, Kernel::peskin4);
+  whole.locate(pointers(m.x), names);
+  band.restrict_locating_to(lo, hi);
+  band.locate(pointers(m.x), names);
+  Fields expected(L), got(L);
+  whole.spread(pointers(near.F), expected.data());
+  band.spread(pointers(m.F), got.data());  // every marker's force: the far ones must add nothing
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(got.f[d], expected.f[d]) << "field " << d;
+  for (std::size_t k = 0; k < band.markers(); ++k)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(band.y_support(k, d).first, whole.y_support(k, d).first) << "marker " << k;
+      EXPECT_EQ(band.y_support(k, d).count, whole.y_support(k, d).count) << "marker " << k;
+    }
+}
+
 TEST(MarkerTransfer, TheThreeKernelsAndPeskin3) {
   // peskin3 has another support: the same comparison for one capsule, one component.
   const auto L = face_lattices(10, 12, 10, 2.0, 2.0, 2.0);
