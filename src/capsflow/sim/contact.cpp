@@ -38,24 +38,15 @@ void SurfaceSamples::assign(const subdivision::SurfaceStencils& stencils, const 
 }
 
 void SurfaceSamples::assign_control(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& control) {
-  const auto& verts = stencils.vertices();
-  const auto& wts = stencils.weights();
   const int n_points = stencils.point_count();
   x.resize(static_cast<std::size_t>(n_points));
   n.resize(static_cast<std::size_t>(n_points));
   double area = 0;
   for (int p = 0; p < n_points; ++p) {
-    Vec3 xp, a1, a2;
-    for (int k = stencils.begin(p); k < stencils.end(p); ++k) {
-      const double* N = &wts[6 * static_cast<std::size_t>(k)];
-      const Vec3& X = control[verts[k]];
-      xp += N[0] * X;
-      a1 += N[1] * X;
-      a2 += N[2] * X;
-    }
-    const Vec3 m = cross(a1, a2);
+    const subdivision::SurfaceJet j = stencils.evaluate_point_first(control, p);
+    const Vec3 m = cross(j.a1, j.a2);
     const double J = norm(m);
-    x[p] = xp;
+    x[p] = j.x;
     n[p] = m / J;
     area += stencils.weight(p) * J;
   }

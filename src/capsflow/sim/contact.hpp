@@ -53,9 +53,8 @@ struct SurfaceSamples {
 
   // Fills from limit-surface jets (positions and a1 x a2) and bins the points.
   void assign(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets);
-  // The same from the control points `x` (the position and first-derivative weights of the
-  // stencils only): bitwise what assign() gives from the jets of x, whose x, a1, a2 are these sums
-  // in the same order (subdivision/limit_evaluation.hpp).
+  // The same from the control points `x` (SurfaceStencils::evaluate_point_first: the position and
+  // first-derivative weights only): bitwise what assign() gives from the jets of x.
   void assign_control(const subdivision::SurfaceStencils& stencils, const std::vector<Vec3>& x);
   // Box and bins from x as it is (filled by the caller), for samples covering `area` [a^2].
   void bin_samples(double area);

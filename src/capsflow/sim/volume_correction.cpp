@@ -51,7 +51,7 @@ void VolumeCorrection::project_one(std::size_t c, Capsule& cap, double initial) 
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
-    for (int p = 0; p < s.point_count(); ++p) jets[p] = s.evaluate_point(cap.x, p);
+    for (int p = 0; p < s.point_count(); ++p) jets[p] = s.evaluate_point_first(cap.x, p);  // V and dV/dx need no curvature
 #pragma omp single
     {
       volume = subdivision::integrate(s, jets).volume;

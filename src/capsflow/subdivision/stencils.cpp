@@ -42,6 +42,18 @@ SurfaceJet SurfaceStencils::evaluate_point(const std::vector<Vec3>& control, int
   return j;
 }
 
+SurfaceJet SurfaceStencils::evaluate_point_first(const std::vector<Vec3>& control, int p) const {
+  SurfaceJet j;
+  for (int k = offset_[p]; k < offset_[p + 1]; ++k) {
+    const double* w = &weight_[6 * static_cast<std::size_t>(k)];
+    const Vec3& X = control[vertex_[k]];
+    j.x += w[0] * X;  // as accumulate() (limit_evaluation.hpp) does for these three
+    j.a1 += w[1] * X;
+    j.a2 += w[2] * X;
+  }
+  return j;
+}
+
 void SurfaceStencils::evaluate(const std::vector<Vec3>& control, std::vector<SurfaceJet>& out) const {
   out.resize(static_cast<std::size_t>(point_count()));
 #pragma omp parallel for schedule(static)

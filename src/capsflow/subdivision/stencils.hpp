@@ -45,6 +45,9 @@ class SurfaceStencils {
   // Jets at every quadrature point (threaded; `out` is resized once).
   void evaluate(const std::vector<Vec3>& control, std::vector<SurfaceJet>& out) const;
   SurfaceJet evaluate_point(const std::vector<Vec3>& control, int p) const;
+  // x, a1 and a2 of point p only (the second derivatives left 0): half the arithmetic, for what
+  // needs no curvature (volume, its gradient, normals). The same bits as evaluate_point's.
+  SurfaceJet evaluate_point_first(const std::vector<Vec3>& control, int p) const;
 
  private:
   Evaluation mode_;
