@@ -45,12 +45,13 @@ void Repulsion::find_neighbours(const std::vector<Capsule>& capsules, const Caps
 // which lies inside): the neighbour lists are those of one process.
 void Repulsion::sample_neighbours_of_owned(const std::vector<Capsule>& capsules, const CapsuleOwners& owners) {
   const int n = static_cast<int>(capsules.size());
+  const double padded = range_ * (1.0 + 1e-9) + 1e-12 * std::max({Lx_, Lz_, 1.0});  // more wanted costs only samples
   for (int b = 0; b < n; ++b) {
     wanted_[b] = 0;
     if (owners.mine(b)) continue;
     for (int a = 0; a < n && !wanted_[b]; ++a)
-      if (owners.mine(a))
-        for_each_close_image(lo_[a], hi_[a], lo_[b], hi_[b], Lx_, Lz_, range_, [&](const Vec3&) { wanted_[b] = 1; });
+      if (owners.mine(a))  // (padded: the samples' box may stand out of the hull's by rounding)
+        for_each_close_image(lo_[a], hi_[a], lo_[b], hi_[b], Lx_, Lz_, padded, [&](const Vec3&) { wanted_[b] = 1; });
   }
 #pragma omp parallel for schedule(dynamic)
   for (int b = 0; b < n; ++b)

@@ -54,10 +54,23 @@ Vec3 mean_position(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets
   return x0 / static_cast<double>(s.point_count());
 }
 
+// The serial form: a scatter over the points in order (no buffer, safe inside a parallel region
+// or a loop over capsules); the gathered form below gives the same bits.
 void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, const Vec3& origin,
                      std::vector<Vec3>& g) {
-  std::vector<Vec3> entries(s.vertices().size());
-  volume_gradient(s, jets, origin, g, entries);
+  std::fill(g.begin(), g.end(), Vec3{});
+  const auto& verts = s.vertices();
+  const auto& wts = s.weights();
+  for (int p = 0; p < s.point_count(); ++p) {
+    const auto& j = jets[p];
+    const Vec3 x = j.x - origin;
+    const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, x), t2 = cross(x, j.a1);
+    const double w = s.weight(p) / 3.0;
+    for (int k = s.begin(p); k < s.end(p); ++k) {
+      const double* N = &wts[6 * static_cast<std::size_t>(k)];
+      g[verts[k]] += w * (N[0] * m + N[1] * t1 + N[2] * t2);
+    }
+  }
 }
 
 void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, const Vec3& origin,

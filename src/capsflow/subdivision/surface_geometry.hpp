@@ -45,8 +45,9 @@ void volume_gradient(const SurfaceStencils& stencils, const std::vector<SurfaceJ
 // The same with the stencil entries' terms in `entries` (sized to stencils.vertices(); no
 // allocation), gathered per vertex (stencils.vertex_entries()): the same bits as the scatter, for
 // any thread count. Its two loops are work-shared (omp for): called inside a parallel region
-// every thread must call it, and it ends with the gradient complete on all of them; outside one
-// it runs on the calling thread.
+// every thread must call it, with the same shared `g` and `entries`, and it ends with the gradient
+// complete on all of them; outside one it runs on the calling thread. Not inside another
+// work-shared loop (the overload above is for that).
 void volume_gradient(const SurfaceStencils& stencils, const std::vector<SurfaceJet>& jets, const Vec3& origin,
                      std::vector<Vec3>& g, std::vector<Vec3>& entries);
 // The mean of the quadrature-point positions [a] (the origin of integrate()).
