@@ -54,6 +54,23 @@ Vec3 mean_position(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets
   return x0 / static_cast<double>(s.point_count());
 }
 
+namespace {
+
+// The terms of dV/dx_I at point p (docs/method.md §9), positions relative to `origin`, and the
+// term of one stencil entry (weights N): the one expression both forms below use, so that they
+// give the same bits.
+struct VolumeTerms {
+  Vec3 m, t1, t2;
+  double w;
+};
+VolumeTerms volume_terms(const SurfaceStencils& s, const SurfaceJet& j, const Vec3& origin, int p) {
+  const Vec3 x = j.x - origin;
+  return {cross(j.a1, j.a2), cross(j.a2, x), cross(x, j.a1), s.weight(p) / 3.0};
+}
+Vec3 entry_term(const VolumeTerms& t, const double* N) { return t.w * (N[0] * t.m + N[1] * t.t1 + N[2] * t.t2); }
+
+}  // namespace
+
 // The serial form: a scatter over the points in order (no buffer, safe inside a parallel region
 // or a loop over capsules); the gathered form below gives the same bits.
 void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& jets, const Vec3& origin,
@@ -62,14 +79,8 @@ void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& je
   const auto& verts = s.vertices();
   const auto& wts = s.weights();
   for (int p = 0; p < s.point_count(); ++p) {
-    const auto& j = jets[p];
-    const Vec3 x = j.x - origin;
-    const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, x), t2 = cross(x, j.a1);
-    const double w = s.weight(p) / 3.0;
-    for (int k = s.begin(p); k < s.end(p); ++k) {
-      const double* N = &wts[6 * static_cast<std::size_t>(k)];
-      g[verts[k]] += w * (N[0] * m + N[1] * t1 + N[2] * t2);
-    }
+    const VolumeTerms t = volume_terms(s, jets[p], origin, p);
+    for (int k = s.begin(p); k < s.end(p); ++k) g[verts[k]] += entry_term(t, &wts[6 * static_cast<std::size_t>(k)]);
   }
 }
 
@@ -79,14 +90,8 @@ void volume_gradient(const SurfaceStencils& s, const std::vector<SurfaceJet>& je
   const int np = s.point_count();
 #pragma omp for schedule(static)
   for (int p = 0; p < np; ++p) {
-    const auto& j = jets[p];
-    const Vec3 x = j.x - origin;
-    const Vec3 m = cross(j.a1, j.a2), t1 = cross(j.a2, x), t2 = cross(x, j.a1);
-    const double w = s.weight(p) / 3.0;
-    for (int k = s.begin(p); k < s.end(p); ++k) {
-      const double* N = &wts[6 * static_cast<std::size_t>(k)];
-      entries[k] = w * (N[0] * m + N[1] * t1 + N[2] * t2);
-    }
+    const VolumeTerms t = volume_terms(s, jets[p], origin, p);
+    for (int k = s.begin(p); k < s.end(p); ++k) entries[k] = entry_term(t, &wts[6 * static_cast<std::size_t>(k)]);
   }
   const auto& offsets = s.vertex_offsets();
   const auto& list = s.vertex_entries();
