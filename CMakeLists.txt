@@ -19,7 +19,14 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Parallel HDF5 (Debian's libhdf5-openmpi-dev): checkpoints on MPI are one shared file written by
+# every rank (src/capsflow/io/hdf5_file.hpp). A serial HDF5 beside it is passed over.
+set(HDF5_PREFER_PARALLEL TRUE)
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "capsflow needs parallel HDF5 (found a serial one: ${HDF5_INCLUDE_DIRS}); "
+                      "install libhdf5-openmpi-dev (scripts/install-deps.sh does)")
+endif()
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # MPI (issue #16): OpenMPI. A run without mpirun is one rank (src/capsflow/core/mpi_session.hpp).
 # The slab solver exchanges its spectra with MPI_Alltoallv, not FFTW-MPI's transposes

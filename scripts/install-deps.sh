@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  libfftw3-dev libhdf5-dev libeigen3-dev
+  libfftw3-dev libhdf5-openmpi-dev libeigen3-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-matplotlib python3-h5py

@@ -395,7 +395,9 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
     if (o.rfind("time.t_end=", 0) != 0)
       throw ConfigError(fmt::format("--set {}: only time.t_end can change when resuming (to extend the run)", o));
   const config::Config cfg = config::build(config::load_file(dir.file("config.toml"), overrides));
-  io::CheckpointRead ck = io::read_latest_checkpoint(dir.path());
+  // The header and whole arrays first (the time step, the fingerprint): the fields are read after
+  // the Simulation is built, on slabs by each rank its own levels (Simulation::restore_latest).
+  const io::CheckpointRead ck = io::read_latest_checkpoint_header(dir.path());
   // A run directory of an earlier capsflow lacks the keys added since: its checkpoint carries the
   // fingerprint of the values its config.toml gives, and the new keys take their defaults.
   const bool earlier = ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint() &&
@@ -422,9 +424,12 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   if (!overrides.empty()) io::write_file_atomic(dir.file("config.toml"), cfg.resolved.to_toml());
   sim::Simulation s(cfg, threads, dt, run_communicator(), sim::RankRole::leader);
   log_ranks(log, s, threads);
-  s.restore_state(ck.checkpoint);
-  const long resumed_step = ck.checkpoint.step;
-  ck.checkpoint = io::Checkpoint{};  // its fields are whole grids: not kept through the run
+  const io::CheckpointRead restored = s.restore_latest(dir.path());
+  if (restored.file != ck.file) {  // its header read, its fields did not
+    for (const auto& skipped : restored.skipped) log.write("skipped damaged checkpoint: " + skipped);
+    log.write(fmt::format("resumed from {} instead (step {}, t = {})", restored.file.filename().string(), s.steps(), s.time()));
+  }
+  const long resumed_step = s.steps();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
   CapsuleRunResult last;
   last.steps = s.steps();

@@ -1,6 +1,6 @@
 # One library per layer; each links only the layers below it (see
 # docs/architecture.md), so a wrong-way include fails to link.
-add_library(capsflow_core STATIC core/error.cpp core/build_info.cpp core/text.cpp core/mpi_session.cpp)
+add_library(capsflow_core STATIC core/error.cpp core/build_info.cpp core/text.cpp core/mpi_session.cpp core/agreed_errors.cpp)
 add_dependencies(capsflow_core capsflow_build_info)
 target_include_directories(capsflow_core PUBLIC ${PROJECT_SOURCE_DIR}/src PRIVATE ${CAPSFLOW_GENERATED_DIR})
 target_link_libraries(capsflow_core PUBLIC MPI::MPI_CXX PRIVATE capsflow_options)

@@ -109,6 +109,30 @@ TEST_F(MpiRun, ACheckpointOfThreeRanksResumesOnTwo) {
   }
 }
 
+// A checkpoint that cannot be written (the test hook fails rank 0's write as a full disk would,
+// loudly, or silently: a quarter of the file zeroed, which only the ranks' read-back finds) stops
+// every rank with the write error's exit code, the older checkpoint kept, and the run resumes from
+// it. A rank left waiting in a collective call would hang: the time limit.
+TEST_F(MpiRun, ACheckpointThatCannotBeWrittenStopsEveryRankAndKeepsTheOlderOne) {
+  for (const std::string how : {"", ":silent"}) {
+    SCOPED_TRACE("CAPSFLOW_FAIL_WRITE=checkpoint/step_:2" + how);
+    const fs::path run = dir / ("failed" + how.substr(how.empty() ? 0 : 1));
+    const Result failed = shell("env CAPSFLOW_FAIL_WRITE=checkpoint/step_:2" + how + " OMPI_ALLOW_RUN_AS_ROOT=1 "
+                                "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none OMP_NUM_THREADS=1 "
+                                "timeout 240 " MPIEXEC " -np 3 --oversubscribe " CAPSFLOW_EXE " run --out " + run.string() + " " +
+                                kCase + "--set time.t_end=1.0");
+    EXPECT_EQ(failed.code, 6) << failed.output;
+    EXPECT_NE(failed.output.find("step_000000048.h5"), std::string::npos) << failed.output;
+    EXPECT_TRUE(fs::exists(run / "checkpoint/step_000000024.h5"));
+    EXPECT_FALSE(fs::exists(run / "checkpoint/step_000000048.h5"));
+    std::size_t others = 0;  // no temporary file left behind
+    for (const auto& e : fs::directory_iterator(run / "checkpoint")) others += e.path().filename() != "step_000000024.h5";
+    EXPECT_EQ(others, 0u);
+    const Result rest = on_ranks(2, "resume " + run.string() + " --no-plots");
+    EXPECT_EQ(rest.code, 0) << rest.output;
+  }
+}
+
 TEST_F(MpiRun, WhatRanksDoNotDoYetIsRefusedBeforeARunDirectoryExists) {
   const Result lambda = on_ranks(2, "run --out " + (dir / "lambda").string() + " " + kCase + "--set capsule[0].viscosity_ratio=5.0");
   EXPECT_EQ(lambda.code, 5) << lambda.output;

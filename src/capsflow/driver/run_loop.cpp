@@ -75,7 +75,7 @@ bool RunLoop::notify(const sim::Simulation& s, bool output, bool last) {
 }
 
 void RunLoop::checkpoint(const sim::Simulation& s) {
-  const std::filesystem::path f = io::write_checkpoint(dir_, s.save_state(fingerprint_));
+  const std::filesystem::path f = s.write_checkpoint(dir_, fingerprint_);
   record_.checkpoint_step = s.steps();
   last_checkpoint_ = std::chrono::steady_clock::now();
   log_.write(fmt::format("checkpoint {} (step {}, t = {})", f.filename().string(), s.steps(), s.time()));

@@ -6,7 +6,9 @@
 
 #include <system_error>
 
+#include "capsflow/core/agreed_errors.hpp"
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/mpi_session.hpp"
 #include "capsflow/io/write_check.hpp"
 
 namespace capsflow::io {
@@ -48,6 +50,26 @@ hid_t untimed(hid_t property_class) {
   return p;
 }
 
+// A communicator of more than one rank, else MPI_COMM_NULL: one rank writes and reads alone, with
+// HDF5's default driver (and without MPI, which a serial test need not have started).
+MPI_Comm shared_by(MPI_Comm comm) { return comm != MPI_COMM_NULL && mpi_size(comm) > 1 ? comm : MPI_COMM_NULL; }
+
+// File access through MPI-IO on a communicator, the default driver else.
+hid_t access_for(MPI_Comm comm) {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (comm != MPI_COMM_NULL) H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+  return fapl;
+}
+
+// Rank 0's temporary name for `path`, the same on every rank.
+std::filesystem::path temporary_name(const std::filesystem::path& path, MPI_Comm comm) {
+  long pid = ::getpid();
+  if (comm != MPI_COMM_NULL) mpi_check(MPI_Bcast(&pid, 1, MPI_LONG, 0, comm), "MPI_Bcast (temporary file name)");
+  std::filesystem::path tmp = path;
+  tmp += fmt::format(".tmp-{}", pid);
+  return tmp;
+}
+
 bool opens(const std::filesystem::path& file) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return false;
@@ -56,19 +78,24 @@ bool opens(const std::filesystem::path& file) {
 
 }  // namespace
 
-H5Writer::H5Writer(std::filesystem::path path) : path_(std::move(path)) {
+H5Writer::H5Writer(std::filesystem::path path) : H5Writer(std::move(path), MPI_COMM_NULL) {}
+
+H5Writer::H5Writer(std::filesystem::path path, MPI_Comm comm) : path_(std::move(path)), comm_(shared_by(comm)) {
   prepare_hdf5();
-  tmp_ = path_;
-  tmp_ += fmt::format(".tmp-{}", ::getpid());
+  tmp_ = temporary_name(path_, comm_);
   const hid_t fcpl = untimed(H5P_FILE_CREATE);  // (the root group's times)
-  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  const hid_t fapl = access_for(comm_);
+  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  H5Pclose(fapl);
   H5Pclose(fcpl);
-  if (file_ < 0) fail_write(path_, "cannot create the temporary file " + tmp_.filename().string());
+  on_every_rank(comm_, [&] {
+    if (file_ < 0) fail_write(path_, "cannot create the temporary file " + tmp_.filename().string());
+  });
 }
 
 H5Writer::~H5Writer() {
-  if (file_ >= 0) H5Fclose(file_);
-  if (!closed_) {
+  if (file_ >= 0) H5Fclose(file_);  // (on a communicator: every rank is here alike, errors being agreed)
+  if (!closed_ && (comm_ == MPI_COMM_NULL || mpi_rank(comm_) == 0)) {
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }
@@ -91,34 +118,66 @@ long long H5Writer::group_for(const std::string& dataset) {
   return file_;
 }
 
+// Writes `count` levels from `first` of a dataset of dims (dims[0] levels; count = dims[0] for a whole
+// dataset). On a communicator: collective, rank 0's data for a whole dataset, each rank's own levels
+// for a dataset of levels; a rank with nothing to write selects nothing but joins the call.
+void H5Writer::write_selected(const std::string& dataset, const void* data, const std::vector<std::size_t>& dims,
+                              std::size_t first, std::size_t count, long long mem_type, long long file_type) {
+  std::exception_ptr error;
+  try {
+    std::vector<hsize_t> size(dims.begin(), dims.end()), start(dims.size(), 0), part(size);
+    if (!size.empty()) start[0] = first, part[0] = count;
+    const hid_t loc = group_for(dataset);
+    const hid_t space = H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr);
+    const hid_t dcpl = untimed(H5P_DATASET_CREATE);
+    // Storage allocated at creation, as parallel HDF5 must, and never filled (every value is written):
+    // one process and P ranks then store the same dataset header, and the file does not depend on P.
+    H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
+    H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
+    const hid_t set = H5Dcreate2(loc, dataset.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Pclose(dcpl);
+    const bool none = size.empty() ? false : count == 0;
+    const hid_t memory = H5Screate_simple(static_cast<int>(part.size()), part.data(), nullptr);
+    if (none) H5Sselect_none(memory), H5Sselect_none(space);
+    else if (!size.empty()) H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, part.data(), nullptr);
+    const hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+    if (comm_ != MPI_COMM_NULL) H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+    const herr_t status = set < 0 ? -1 : H5Dwrite(set, mem_type, memory, space, dxpl, data);
+    H5Pclose(dxpl);
+    H5Sclose(memory);
+    if (set >= 0) H5Dclose(set);
+    H5Sclose(space);
+    if (status < 0) fail_write(path_, "cannot write dataset " + dataset);
+  } catch (const Error&) {
+    error = std::current_exception();
+  }
+  rethrow_agreed(comm_, error);
+}
+
 namespace {
-template <class T>
-void write_any(long long file, const std::filesystem::path& name, const std::string& dataset, const T* data,
-               const std::vector<hsize_t>& dims, hid_t mem_type, hid_t file_type) {
-  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  const hid_t dcpl = untimed(H5P_DATASET_CREATE);
-  const hid_t set = H5Dcreate2(file, dataset.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-  H5Pclose(dcpl);
-  const herr_t status = set < 0 ? -1 : H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  if (set >= 0) H5Dclose(set);
-  H5Sclose(space);
-  if (status < 0) fail_write(name, "cannot write dataset " + dataset);
+std::vector<std::size_t> dims_of(std::size_t rows, std::size_t cols) {
+  return cols == 1 ? std::vector<std::size_t>{rows} : std::vector<std::size_t>{rows, cols};
 }
 }  // namespace
 
+// A whole dataset: rank 0's data on a communicator.
 void H5Writer::write(const std::string& dataset, const double* data, std::size_t rows, std::size_t cols) {
-  write_any(group_for(dataset), path_, dataset, data, cols == 1 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, cols},
-            H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write(dataset, data, dims_of(rows, cols));
 }
 
 void H5Writer::write(const std::string& dataset, const double* data, const std::vector<std::size_t>& dims) {
-  write_any(group_for(dataset), path_, dataset, data, std::vector<hsize_t>(dims.begin(), dims.end()), H5T_NATIVE_DOUBLE,
-            H5T_IEEE_F64LE);
+  const bool mine = comm_ == MPI_COMM_NULL || mpi_rank(comm_) == 0;
+  write_selected(dataset, data, dims, 0, mine && !dims.empty() ? dims[0] : 0, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
 }
 
 void H5Writer::write(const std::string& dataset, const std::int32_t* data, std::size_t rows, std::size_t cols) {
-  write_any(group_for(dataset), path_, dataset, data, cols == 1 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, cols},
-            H5T_NATIVE_INT32, H5T_STD_I32LE);
+  const bool mine = comm_ == MPI_COMM_NULL || mpi_rank(comm_) == 0;
+  write_selected(dataset, data, dims_of(rows, cols), 0, mine ? rows : 0, H5T_NATIVE_INT32, H5T_STD_I32LE);
+}
+
+void H5Writer::write_levels(const std::string& dataset, const double* part, std::size_t levels, std::size_t plane,
+                            std::size_t first, std::size_t count) {
+  write_selected(dataset, part, {levels, plane}, first, count, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
 }
 
 void H5Writer::attribute(const std::string& name, double value) {
@@ -134,14 +193,20 @@ void H5Writer::close() {
   // Flush first: HDF5 writes much of a file only then, and a failed flush is
   // the one report of a full disk. The handle is forgotten before anything
   // can throw, so the destructor never closes it a second time.
-  const bool flushed = H5Fflush(file_, H5F_SCOPE_LOCAL) >= 0;
+  // On a communicator the flush and close are collective, the checks and the rename rank 0's.
+  const bool flushed = H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0;
   const bool closed = H5Fclose(file_) >= 0;
   file_ = -1;
-  check_write(path_, flushed && closed, "HDF5 could not flush or close it (disk full or file-size limit?)", tmp_);
-  if (!opens(tmp_)) fail_write(path_, "it does not open again after writing (cut short)");
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) fail_write(path_, "cannot rename the temporary file into place: " + ec.message());
+  int ok = flushed && closed ? 1 : 0;
+  if (comm_ != MPI_COMM_NULL) mpi_check(MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce (file closed)");
+  on_every_rank(comm_, [&] {
+    if (comm_ != MPI_COMM_NULL && mpi_rank(comm_) != 0) return;
+    check_write(path_, ok == 1, "HDF5 could not flush or close it (disk full or file-size limit?)", tmp_);
+    if (!opens(tmp_)) fail_write(path_, "it does not open again after writing (cut short)");
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) fail_write(path_, "cannot rename the temporary file into place: " + ec.message());
+  });
   closed_ = true;
 }
 
@@ -188,6 +253,82 @@ H5Dataset read_h5_dataset(const std::filesystem::path& file, const std::string& 
   H5Fclose(f);
   if (status < 0) fail(file, "cannot read dataset " + dataset);
   return out;
+}
+
+H5Reader::H5Reader(const std::filesystem::path& file, MPI_Comm comm) : path_(file) {
+  prepare_hdf5();
+  const MPI_Comm shared = shared_by(comm);
+  const hid_t fapl = access_for(shared);
+  file_ = H5Fopen(file.c_str(), H5F_ACC_RDONLY, fapl);
+  H5Pclose(fapl);
+  on_every_rank(shared, [&] {
+    if (file_ < 0) fail(path_, "cannot open");
+  });
+}
+
+H5Reader::~H5Reader() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+namespace {
+
+// An open dataset and its dataspace, closed on every way out.
+struct OpenDataset {
+  hid_t set = -1, space = -1;
+  std::vector<hsize_t> dims;
+  OpenDataset(hid_t file, const std::filesystem::path& path, const std::string& dataset) {
+    set = H5Dopen2(file, dataset.c_str(), H5P_DEFAULT);
+    if (set < 0) fail(path, "no dataset " + dataset);
+    space = H5Dget_space(set);
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank < 0 || rank > 8) fail(path, "dataset " + dataset + " has no simple shape");
+    dims.resize(static_cast<std::size_t>(rank));
+    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  }
+  ~OpenDataset() {
+    if (space >= 0) H5Sclose(space);
+    if (set >= 0) H5Dclose(set);
+  }
+  OpenDataset(const OpenDataset&) = delete;
+  OpenDataset& operator=(const OpenDataset&) = delete;
+};
+
+}  // namespace
+
+std::vector<std::size_t> H5Reader::dims(const std::string& dataset) const {
+  const OpenDataset d(file_, path_, dataset);
+  return {d.dims.begin(), d.dims.end()};
+}
+
+H5Dataset H5Reader::read(const std::string& dataset) const {
+  const OpenDataset d(file_, path_, dataset);
+  H5Dataset out;
+  std::size_t n = 1;
+  for (const hsize_t k : d.dims) out.dims.push_back(k), n *= k;
+  out.values.resize(n);
+  if (n > 0 && H5Dread(d.set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()) < 0)
+    fail(path_, "cannot read dataset " + dataset);
+  return out;
+}
+
+std::vector<double> H5Reader::read_levels(const std::string& dataset, std::size_t first, std::size_t count) const {
+  const OpenDataset d(file_, path_, dataset);
+  if (d.dims.size() < 2) fail(path_, "dataset " + dataset + " is not a field of levels");
+  if (first + count > d.dims[0])
+    fail(path_, fmt::format("dataset {} has {} levels, not levels {} to {}", dataset, d.dims[0], first, first + count));
+  std::vector<hsize_t> start(d.dims.size(), 0), part(d.dims);
+  start[0] = first;
+  part[0] = count;
+  std::size_t n = 1;
+  for (const hsize_t k : part) n *= k;
+  std::vector<double> values(n);
+  if (n == 0) return values;
+  const hid_t memory = H5Screate_simple(static_cast<int>(part.size()), part.data(), nullptr);
+  H5Sselect_hyperslab(d.space, H5S_SELECT_SET, start.data(), nullptr, part.data(), nullptr);
+  const herr_t status = H5Dread(d.set, H5T_NATIVE_DOUBLE, memory, d.space, H5P_DEFAULT, values.data());
+  H5Sclose(memory);
+  if (status < 0) fail(path_, "cannot read levels of dataset " + dataset);
+  return values;
 }
 
 }  // namespace capsflow::io

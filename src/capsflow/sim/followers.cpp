@@ -145,6 +145,8 @@ bool follow_one(MPI_Comm comm, int& exit_code) {
         case Command::gather_fields: (void)s->output_fields(); break;
         case Command::save_checkpoint: (void)s->save_state(""); break;
         case Command::save_spare: s->save_state_into(spare, ""); break;
+        case Command::write_checkpoint: s->follow_write_checkpoint(); break;
+        case Command::restore_latest: (void)s->follow_restore_latest(); break;
         case Command::restore: {
           io::Checkpoint received;
           broadcast(comm, received);
@@ -160,7 +162,10 @@ bool follow_one(MPI_Comm comm, int& exit_code) {
     } catch (const NumericalError&) {
       // An unstable step, the same on rank 0 (the same bits): it decides what follows.
     } catch (const IoError&) {
-      // A checkpoint that does not fit, found on every rank at once (share_fields): rank 0 reports it.
+      // A checkpoint that does not fit or does not read, found on every rank at once (the errors of
+      // the shared file's reading are agreed by the ranks): rank 0 reports it.
+    } catch (const WriteError&) {
+      // A checkpoint that could not be written, thrown on every rank alike: rank 0 decides.
     } catch (const std::exception& e) {
       abort_job(comm, e);
     }

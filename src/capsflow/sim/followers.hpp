@@ -38,6 +38,8 @@ enum class Command : int {
   end,
   finish,
   gather_fields,  // the whole flow on rank 0 for a fluid snapshot (Simulation::output_fields)
+  write_checkpoint,  // every rank writes its levels into one shared file (Simulation::write_checkpoint)
+  restore_latest,    // every rank reads its levels of the newest intact checkpoint
 };
 
 void send_command(MPI_Comm comm, Command c);  // rank 0

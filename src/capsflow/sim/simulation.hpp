@@ -30,6 +30,7 @@
 // time.max_volume_change, stops the run with a NumericalError saying what,
 // where (capsule, vertex) and when (step, time).
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -153,6 +154,18 @@ class Simulation {
   int finest_retry() const { return retried_substeps_; }  // the sub-steps of the last retry
   // save_state into `c`, reusing its arrays when this run filled it before (no allocation).
   void save_state_into(io::Checkpoint& c, const std::string& fingerprint) const;
+  // The state as RUN/checkpoint/step_<step>.h5 (io::write_checkpoint, keeping the newest `keep`).
+  // On MPI slabs every rank writes its own levels of the fields into the one shared file, so no
+  // rank gathers a whole grid; an error on any rank is thrown on every rank. Returns the file.
+  std::filesystem::path write_checkpoint(const std::filesystem::path& run_dir, const std::string& fingerprint,
+                                         int keep = 2) const;
+  // Restores the newest intact checkpoint of RUN (io::read_latest_checkpoint), each rank of slabs
+  // reading its own levels of the fields; IoError on every rank when none fits. Returns what was
+  // read (the file, those passed over) without its arrays.
+  io::CheckpointRead restore_latest(const std::filesystem::path& run_dir);
+  // The followers' side of those two calls in a led run (sim/followers.cpp).
+  void follow_write_checkpoint() const;
+  io::CheckpointRead follow_restore_latest();
   double time() const { return t_; }
   long steps() const { return steps_; }
   long total_steps() const { return total_steps_; }
@@ -237,7 +250,14 @@ class Simulation {
     Leading& operator=(Leading&&) = delete;
   };
   Leading leads_;
-  void save_state_impl(io::Checkpoint& c, const std::string& fingerprint, bool with_flow) const;
+  // How the fields go into a saved state: whole (gathered on rank 0 of slabs), each rank's own levels
+  // (for the shared checkpoint file), or each rank's slab as it holds it (its state for retries).
+  enum class FlowPart { whole, own_levels, slab };
+  void save_state_impl(io::Checkpoint& c, const std::string& fingerprint, FlowPart how) const;
+  void save_field(io::Checkpoint& c, std::vector<double>& values, const std::string& name, fluid::Location l,
+                  const fluid::RealArray& part, FlowPart how) const;
+  std::size_t own_levels(fluid::Location l) const;
+  io::CheckpointRead restore_latest_part(const std::filesystem::path& run_dir);
   void restore_state_impl(const io::Checkpoint& c);
   std::unique_ptr<fluid::NavierStokes> ns_;
   fluid::StaggeredVector f_;

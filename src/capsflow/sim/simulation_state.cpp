@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 
+#include "capsflow/core/agreed_errors.hpp"
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/mpi_session.hpp"
 #include "capsflow/sim/simulation.hpp"
 
 namespace capsflow::sim {
@@ -62,7 +64,7 @@ void Simulation::restore_correction_records(const io::Checkpoint& c) {
 io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
   command(Command::save_checkpoint);
   io::Checkpoint c;
-  save_state_impl(c, fingerprint, true);
+  save_state_impl(c, fingerprint, FlowPart::whole);
   return c;
 }
 
@@ -70,7 +72,80 @@ io::Checkpoint Simulation::save_state(const std::string& fingerprint) const {
 // advection history): gathering the whole fields on rank 0 at every output would cost a whole grid there.
 void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerprint) const {
   command(Command::save_spare);
-  save_state_impl(c, fingerprint, !slab_);
+  save_state_impl(c, fingerprint, slab_ ? FlowPart::slab : FlowPart::whole);
+}
+
+// On slabs every rank writes its own levels of the fields into the one shared file (parallel HDF5,
+// io/checkpoint.hpp): no rank holds a whole grid. The followers get the directory and the
+// fingerprint, which the checksum covers on every rank.
+std::filesystem::path Simulation::write_checkpoint(const std::filesystem::path& run_dir, const std::string& fingerprint,
+                                                   int keep) const {
+  if (!slab_) return io::write_checkpoint(run_dir, save_state(fingerprint), keep);
+  command(Command::write_checkpoint);
+  std::string dir = run_dir.string(), fp = fingerprint;
+  double kept = keep;
+  if (leads_.on) {
+    broadcast(slab_->communicator(), dir);
+    broadcast(slab_->communicator(), fp);
+    mpi_check(MPI_Bcast(&kept, 1, MPI_DOUBLE, 0, slab_->communicator()), "MPI_Bcast (checkpoint)");
+  }
+  io::Checkpoint c;
+  save_state_impl(c, fp, FlowPart::own_levels);
+  return io::write_checkpoint(dir, c, static_cast<int>(kept), slab_->communicator());
+}
+
+// The followers' side of write_checkpoint in a led run: rank 0 sends what they need.
+void Simulation::follow_write_checkpoint() const {
+  std::string dir, fp;
+  double kept = 0;
+  broadcast(slab_->communicator(), dir);
+  broadcast(slab_->communicator(), fp);
+  mpi_check(MPI_Bcast(&kept, 1, MPI_DOUBLE, 0, slab_->communicator()), "MPI_Bcast (checkpoint)");
+  io::Checkpoint c;
+  save_state_impl(c, fp, FlowPart::own_levels);
+  (void)io::write_checkpoint(dir, c, static_cast<int>(kept), slab_->communicator());
+}
+
+// On slabs each rank reads its own levels of the fields from the file (a file of format 1, whose
+// fields are whole, is read whole and each rank keeps its levels: SlabCoupling::restore_part).
+io::CheckpointRead Simulation::restore_latest(const std::filesystem::path& run_dir) {
+  if (!slab_) {
+    io::CheckpointRead r = io::read_latest_checkpoint(run_dir);
+    restore_state(r.checkpoint);
+    return r;
+  }
+  command(Command::restore_latest);
+  std::string dir = run_dir.string();
+  if (leads_.on) broadcast(slab_->communicator(), dir);
+  return restore_latest_part(dir);
+}
+
+io::CheckpointRead Simulation::follow_restore_latest() {
+  std::string dir;
+  broadcast(slab_->communicator(), dir);
+  return restore_latest_part(dir);
+}
+
+io::CheckpointRead Simulation::restore_latest_part(const std::filesystem::path& run_dir) {
+  const fluid::Slab& s = slab_->slab();
+  const io::LevelChoice own = [&](const std::string& name, std::size_t levels) -> std::optional<io::LevelRange> {
+    const auto l = SlabCoupling::field_location(name);
+    if (!l) return std::nullopt;
+    const std::size_t count = own_levels(*l);
+    return io::LevelRange{std::min(static_cast<std::size_t>(s.j0), levels), count};
+  };
+  io::CheckpointRead r = io::read_latest_checkpoint(run_dir, slab_->communicator(), own);
+  on_every_rank(slab_->communicator(), [&] { restore_state_impl(r.checkpoint); });
+  r.checkpoint = io::Checkpoint{};  // (its whole arrays: not kept)
+  return r;
+}
+
+// The levels of a field at `l` this rank writes and reads: its cells', and for y-faces the top
+// wall's with the rank whose cells reach it (as fluid::gather_whole gathers them).
+std::size_t Simulation::own_levels(fluid::Location l) const {
+  const fluid::Slab& s = slab_->slab();
+  const bool top = l == fluid::Location::y_face && s.nj > 0 && s.holds_top_wall(grid_);
+  return static_cast<std::size_t>(s.nj + (top ? 1 : 0));
 }
 
 namespace {
@@ -91,17 +166,44 @@ void set_values(std::vector<double>& a, const Array& v) {
 
 }  // namespace
 
+// A field of the state: the whole field (one process, or gathered on rank 0 of slabs), this rank's
+// own levels, or its slab as it holds it (with the y-face above its cells: the retry's state).
+// Stored as levels (io::FieldLevels) but in the slab's own form, which only this rank reads back.
+void Simulation::save_field(io::Checkpoint& c, std::vector<double>& values, const std::string& name, fluid::Location l,
+                            const fluid::RealArray& part, FlowPart how) const {
+  const std::size_t plane = grid_.plane();
+  switch (how) {
+    case FlowPart::whole:
+      if (slab_) fluid::gather_whole(grid_, slab_->slab(), slab_->communicator(), l, part, values);
+      else set_values(values, part);
+      if (!values.empty()) c.fields.push_back({name, plane, values.size() / plane, 0, values.size() / plane});
+      return;
+    case FlowPart::own_levels: {
+      const std::size_t count = own_levels(l);
+      values.assign(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(count * plane));
+      c.fields.push_back({name, plane, static_cast<std::size_t>(grid_.levels(l)),
+                          std::min(static_cast<std::size_t>(slab_->slab().j0), static_cast<std::size_t>(grid_.levels(l))), count});
+      return;
+    }
+    case FlowPart::slab: set_values(values, part); return;
+  }
+}
+
 // The arrays in a fixed order; a Checkpoint filled before by this run is refilled in place (its
 // names kept, its vectors reused): the in-memory snapshot of the run loop allocates nothing.
-void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerprint, bool with_flow) const {
+void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerprint, FlowPart how) const {
   std::size_t next = 0;
   const auto slot = [&](const auto& name) -> std::vector<double>& {
     if (next == c.arrays.size()) c.arrays.emplace_back(name(), std::vector<double>{});
     return c.arrays[next++].second;
   };
+  const auto field = [&](const char* name, fluid::Location l, const fluid::RealArray& part) {
+    save_field(c, slot([name] { return std::string(name); }), name, l, part, how);
+  };
   c.fingerprint = fingerprint;
   c.step = steps_;
   c.t = t_;
+  c.fields.clear();
   set_values(slot([] { return std::string("simulation"); }),
              std::array<double, 4>{dt_, static_cast<double>(krylov_last_), static_cast<double>(krylov_max_),
                                    static_cast<double>(krylov_total_)});
@@ -119,51 +221,27 @@ void Simulation::save_state_impl(io::Checkpoint& c, const std::string& fingerpri
              std::array<double, 5>{static_cast<double>(substeps_), static_cast<double>(substep_window_left_),
                                    static_cast<double>(retried_from_step_), static_cast<double>(retried_substeps_),
                                    static_cast<double>(retries_)});
+  using fluid::Location;
   const fluid::FlowField& f = flow();
-  if (slab_ && !with_flow) {  // this rank's slab only (the state for its own retries)
-    set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
-    set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
-    set_values(slot([] { return std::string("flow_u_z"); }), f.u.z);
-    set_values(slot([] { return std::string("flow_p"); }), f.p);
-  } else if (slab_) {  // the whole fields on rank 0, which writes the file; none on the others
-    using fluid::Location;
-    const fluid::Slab& s = slab_->slab();
-    const MPI_Comm comm = slab_->communicator();
-    fluid::gather_whole(grid_, s, comm, Location::x_face, f.u.x, slot([] { return std::string("flow_u_x"); }));
-    fluid::gather_whole(grid_, s, comm, Location::y_face, f.u.y, slot([] { return std::string("flow_u_y"); }));
-    fluid::gather_whole(grid_, s, comm, Location::z_face, f.u.z, slot([] { return std::string("flow_u_z"); }));
-    fluid::gather_whole(grid_, s, comm, Location::centre, f.p, slot([] { return std::string("flow_p"); }));
-  } else {
-    set_values(slot([] { return std::string("flow_u_x"); }), f.u.x);
-    set_values(slot([] { return std::string("flow_u_y"); }), f.u.y);
-    set_values(slot([] { return std::string("flow_u_z"); }), f.u.z);
-    set_values(slot([] { return std::string("flow_p"); }), f.p);
-  }
+  field("flow_u_x", Location::x_face, f.u.x);
+  field("flow_u_y", Location::y_face, f.u.y);
+  field("flow_u_z", Location::z_face, f.u.z);
+  field("flow_p", Location::centre, f.p);
   if (flow_rate_control_)  // the pressure gradient that holds the flow rate is state
     set_values(slot([] { return std::string("flow_rate_drive"); }), std::array<double, 1>{base_.drive});
   if (const fluid::SlabNavierStokes* sns = slab_ ? slab_->navier_stokes() : nullptr) {
     const auto& adv = sns->previous_advection();
-    const auto name = [](const char* n) { return [n] { return std::string(n); }; };
-    if (with_flow) {  // whole fields on rank 0
-      using fluid::Location;
-      const fluid::Slab& s = slab_->slab();
-      const MPI_Comm comm = slab_->communicator();
-      fluid::gather_whole(grid_, s, comm, Location::x_face, adv.x, slot(name("ns_advection_x")));
-      fluid::gather_whole(grid_, s, comm, Location::y_face, adv.y, slot(name("ns_advection_y")));
-      fluid::gather_whole(grid_, s, comm, Location::z_face, adv.z, slot(name("ns_advection_z")));
-    } else {
-      set_values(slot(name("ns_advection_x")), adv.x);
-      set_values(slot(name("ns_advection_y")), adv.y);
-      set_values(slot(name("ns_advection_z")), adv.z);
-    }
-    set_values(slot(name("ns_state")), ns_state_of(*sns));
+    field("ns_advection_x", Location::x_face, adv.x);
+    field("ns_advection_y", Location::y_face, adv.y);
+    field("ns_advection_z", Location::z_face, adv.z);
+    set_values(slot([] { return std::string("ns_state"); }), ns_state_of(*sns));
   }
   if (ns_) {
     const fluid::NavierStokes& ns = *ns_;
     const auto& adv = ns.previous_advection();
-    set_values(slot([] { return std::string("ns_advection_x"); }), adv.x);
-    set_values(slot([] { return std::string("ns_advection_y"); }), adv.y);
-    set_values(slot([] { return std::string("ns_advection_z"); }), adv.z);
+    field("ns_advection_x", Location::x_face, adv.x);
+    field("ns_advection_y", Location::y_face, adv.y);
+    field("ns_advection_z", Location::z_face, adv.z);
     set_values(slot([] { return std::string("ns_state"); }), ns_state_of(ns));
   }
   c.arrays.resize(next);
