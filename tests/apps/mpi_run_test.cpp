@@ -67,6 +67,25 @@ TEST_F(MpiRun, ThreeRanksWriteTheRunOfOneProcessBitwise) {
   EXPECT_NE(log.find("MPI communication on rank 0"), std::string::npos) << log;
 }
 
+// Every rank writes its own levels of the checkpoints and fluid snapshots into one file each
+// (parallel HDF5): with 12 levels on 5 ranks (blocks of 3) the last rank holds none and still joins
+// every collective write; the shear-plane snapshots, the checkpoint and the XDMF series are byte for
+// byte those of one process.
+TEST_F(MpiRun, ARankWithoutLevelsJoinsTheSharedFilesOfOneProcess) {
+  const std::string thin = kCase + "--set grid.cells=[24,12,24] --set output.fields_every=24 --set output.fields=\\\"shear_plane\\\" "
+                           "--set time.t_end=0.5 ";
+  const Result one = alone("run --out " + (dir / "one").string() + " " + thin);
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Result five = on_ranks(5, "run --out " + (dir / "five").string() + " " + thin);
+  ASSERT_EQ(five.code, 0) << five.output;
+  EXPECT_NE(read(dir / "five" / "log.txt").find("slabs of 3 y-levels"), std::string::npos);
+  for (const char* f : {"capsules.csv", "checkpoint/step_000000024.h5", "fields/step_000000.h5", "fields/step_000024.h5",
+                        "fields.xdmf"}) {
+    ASSERT_TRUE(fs::exists(dir / "five" / f)) << f;
+    EXPECT_EQ(read(dir / "one" / f), read(dir / "five" / f)) << f << " differs";
+  }
+}
+
 // The shipped small suspension (6 red cells, Navier-Stokes at Re = 0.001, repulsion, separation,
 // volume correction) on 2 ranks.
 TEST_F(MpiRun, TheSmallSuspensionOnTwoRanksIsTheRunOfOneProcess) {

@@ -29,8 +29,7 @@ bool Snapshots::after_step(const sim::Simulation& s, const StepEvent& event) {
   bool wrote = false;
   if (due(event.step, membranes_every_, event.last)) membranes_.write(event.step, event.t, s.capsules()), wrote = true;
   if (fields_ && due(event.step, fields_every_, event.last)) {
-    const auto o = s.output_fields();  // on MPI slabs: gathered on this rank (0)
-    fields_->write(event.step, event.t, o.flow, o.viscosity_centres);
+    fields_->write(s);  // on MPI slabs: every rank its levels
     wrote = true;
   }
   return wrote;

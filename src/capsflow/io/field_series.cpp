@@ -72,6 +72,41 @@ std::size_t FieldSnapshot::samples() const {
   return n;
 }
 
+std::size_t FieldSnapshot::rows() const { return part ? y_count : shape.at(shape.size() - 2); }
+
+fs::path field_file(long step) { return fmt::format("fields/step_{:06d}.h5", step); }
+
+void write_field_file(const fs::path& run_dir, long step, double t, const FieldSnapshot& snapshot, MPI_Comm comm) {
+  if (snapshot.shape.size() != 2 && snapshot.shape.size() != 3) throw IoError("field snapshot: shape must have 2 or 3 dimensions");
+  const bool plane = snapshot.shape.size() == 2;
+  const FieldSnapshot f = as_volume(snapshot);
+  const std::size_t nx = f.shape[2], ny = f.shape[1], rows = snapshot.rows();
+  const std::size_t n = f.shape[0] * rows * nx;  // samples held here
+  H5Writer h5(run_dir / field_file(step), comm);
+  h5.attribute("time", t);
+  h5.attribute("step", static_cast<double>(step));
+  // Sample coordinates along each axis, for readers other than ParaView.
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t count = d == 0 ? nx : d == 1 ? ny : f.shape[0];
+    std::vector<double> axis(count);
+    for (std::size_t i = 0; i < count; ++i) axis[i] = f.origin[d] + static_cast<double>(i) * f.spacing[d];
+    h5.write(std::string("/") + "xyz"[d], axis.data(), count, 1);
+  }
+  if (plane) h5.attribute("z", f.origin[2]);
+  std::vector<std::size_t> vector_dims = f.shape;
+  vector_dims.push_back(3);
+  // Each rank's rows are a slab of the y-axis (dimension 1 of (Nz, Ny, Nx)).
+  for (const auto& [name, values] : f.scalars) {
+    if (values.size() != n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), n));
+    h5.write_part("/" + name, values.data(), f.shape, 1, f.y_first, rows);
+  }
+  for (const auto& [name, values] : f.vectors) {
+    if (values.size() != 3 * n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), 3 * n));
+    h5.write_part("/" + name, values.data(), vector_dims, 1, f.y_first, rows);
+  }
+  h5.close();
+}
+
 FieldSeries::FieldSeries(fs::path run_dir, long keep_up_to_step) : dir_(std::move(run_dir)), xdmf_(dir_ / "fields.xdmf") {
   std::error_code ec;
   fs::create_directories(dir_ / "fields", ec);
@@ -83,23 +118,13 @@ FieldSeries::FieldSeries(fs::path run_dir, long keep_up_to_step) : dir_(std::mov
 }
 
 void FieldSeries::write(long step, double t, const FieldSnapshot& snapshot) {
-  if (snapshot.shape.size() != 2 && snapshot.shape.size() != 3) throw IoError("field snapshot: shape must have 2 or 3 dimensions");
-  const bool plane = snapshot.shape.size() == 2;
+  write_field_file(dir_, step, t, snapshot);
+  record(step, t, snapshot);
+}
+
+void FieldSeries::record(long step, double t, const FieldSnapshot& snapshot) {
   const FieldSnapshot f = as_volume(snapshot);
-  const std::size_t n = f.samples();
-  const std::string file = fmt::format("fields/step_{:06d}.h5", step);
-  H5Writer h5(dir_ / file);
-  h5.attribute("time", t);
-  h5.attribute("step", static_cast<double>(step));
-  // Sample coordinates along each axis, for readers other than ParaView.
-  const std::size_t nx = f.shape.back(), ny = f.shape[f.shape.size() - 2];
-  for (int d = 0; d < 3; ++d) {
-    const std::size_t count = d == 0 ? nx : d == 1 ? ny : f.shape[0];
-    std::vector<double> axis(count);
-    for (std::size_t i = 0; i < count; ++i) axis[i] = f.origin[d] + static_cast<double>(i) * f.spacing[d];
-    h5.write(std::string("/") + "xyz"[d], axis.data(), count, 1);
-  }
-  if (plane) h5.attribute("z", f.origin[2]);
+  const std::string file = field_file(step).string();
   const auto item = [&](const std::string& name, std::size_t components) {
     return fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/{}</DataItem>",
                        dims_text(f.shape, components), file, name);
@@ -111,19 +136,10 @@ void FieldSeries::write(long step, double t, const FieldSnapshot& snapshot) {
   grid += fmt::format("    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{}\"/>\n", dims_text(f.shape, 1));
   grid += fmt::format("    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n     {}\n     {}\n    </Geometry>\n",
                       xml3(f.origin[2], f.origin[1], f.origin[0]), xml3(f.spacing[2], f.spacing[1], f.spacing[0]));
-  std::vector<std::size_t> vector_dims = f.shape;
-  vector_dims.push_back(3);
-  for (const auto& [name, values] : f.scalars) {
-    if (values.size() != n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), n));
-    h5.write("/" + name, values.data(), f.shape);
+  for (const auto& [name, values] : f.scalars)
     grid += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n", name, item(name, 1));
-  }
-  for (const auto& [name, values] : f.vectors) {
-    if (values.size() != 3 * n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), 3 * n));
-    h5.write("/" + name, values.data(), vector_dims);
+  for (const auto& [name, values] : f.vectors)
     grid += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>\n", name, item(name, 3));
-  }
-  h5.close();
   written_ += grid + step_close.substr(1);
   write_file_atomic(xdmf_, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
                            "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" +

@@ -10,6 +10,8 @@
 // volume one node thick, (1, Ny, Nx); a vector field has a trailing dimension
 // 3 (components x, y, z). The geometry is a 3DCoRectMesh (ORIGIN_DXDYDZ)
 // whose nodes are the cell centres, so the attributes are node-centred on it.
+#include <mpi.h>
+
 #include <array>
 #include <filesystem>
 #include <string>
@@ -23,8 +25,21 @@ struct FieldSnapshot {
   std::array<double, 3> spacing{};  // (hx, hy, hz) [a]
   std::vector<std::pair<std::string, std::vector<double>>> scalars;  // one value per sample
   std::vector<std::pair<std::string, std::vector<double>>> vectors;  // three per sample, components fastest
-  std::size_t samples() const;
+  // The samples' rows y_first .. y_first + y_count - 1 (all of them by default): on MPI slabs a
+  // rank's part of the snapshot, its own y-levels, with `shape` still the whole snapshot's.
+  bool part = false;
+  std::size_t y_first = 0, y_count = 0;  // the rows of a part (which may hold none)
+  std::size_t samples() const;  // of the whole snapshot
+  std::size_t rows() const;     // held here: y_count of a part, else the whole Ny
 };
+
+// fields/step_<step>.h5 of a run directory.
+std::filesystem::path field_file(long step);
+
+// Writes RUN/fields/step_<step>.h5. On a communicator: collective, each rank writing its rows of
+// the snapshot (every rank passing the same shape, names and coordinates), one shared file.
+void write_field_file(const std::filesystem::path& run_dir, long step, double t, const FieldSnapshot& snapshot,
+                      MPI_Comm comm = MPI_COMM_NULL);
 
 class FieldSeries {
  public:
@@ -35,6 +50,9 @@ class FieldSeries {
   // Writes fields/step_<step>.h5 (datasets named as the fields, plus the
   // sample coordinates /x, /y and, for a volume, /z) and rewrites fields.xdmf.
   void write(long step, double t, const FieldSnapshot& snapshot);
+  // Rewrites fields.xdmf with the step whose file the ranks wrote together (write_field_file):
+  // `snapshot` gives the shape and names (its values are not read).
+  void record(long step, double t, const FieldSnapshot& snapshot);
   const std::filesystem::path& xdmf_path() const { return xdmf_; }
 
  private:

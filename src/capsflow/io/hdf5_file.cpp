@@ -118,15 +118,16 @@ long long H5Writer::group_for(const std::string& dataset) {
   return file_;
 }
 
-// Writes `count` levels from `first` of a dataset of dims (dims[0] levels; count = dims[0] for a whole
-// dataset). On a communicator: collective, rank 0's data for a whole dataset, each rank's own levels
-// for a dataset of levels; a rank with nothing to write selects nothing but joins the call.
+// Writes the indices [first, first + count) along dimension `axis` of a dataset of dims (count =
+// dims[axis] for a whole dataset). On a communicator: collective, rank 0's data for a whole dataset,
+// each rank's own part for a dataset of parts; a rank with nothing to write selects nothing but
+// joins the call.
 void H5Writer::write_selected(const std::string& dataset, const void* data, const std::vector<std::size_t>& dims,
-                              std::size_t first, std::size_t count, long long mem_type, long long file_type) {
+                              std::size_t axis, std::size_t first, std::size_t count, long long mem_type, long long file_type) {
   std::exception_ptr error;
   try {
     std::vector<hsize_t> size(dims.begin(), dims.end()), start(dims.size(), 0), part(size);
-    if (!size.empty()) start[0] = first, part[0] = count;
+    if (!size.empty()) start.at(axis) = first, part.at(axis) = count;
     const hid_t loc = group_for(dataset);
     const hid_t space = H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr);
     const hid_t dcpl = untimed(H5P_DATASET_CREATE);
@@ -167,17 +168,22 @@ void H5Writer::write(const std::string& dataset, const double* data, std::size_t
 
 void H5Writer::write(const std::string& dataset, const double* data, const std::vector<std::size_t>& dims) {
   const bool mine = comm_ == MPI_COMM_NULL || mpi_rank(comm_) == 0;
-  write_selected(dataset, data, dims, 0, mine && !dims.empty() ? dims[0] : 0, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_selected(dataset, data, dims, 0, 0, mine && !dims.empty() ? dims[0] : 0, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
 }
 
 void H5Writer::write(const std::string& dataset, const std::int32_t* data, std::size_t rows, std::size_t cols) {
   const bool mine = comm_ == MPI_COMM_NULL || mpi_rank(comm_) == 0;
-  write_selected(dataset, data, dims_of(rows, cols), 0, mine ? rows : 0, H5T_NATIVE_INT32, H5T_STD_I32LE);
+  write_selected(dataset, data, dims_of(rows, cols), 0, 0, mine ? rows : 0, H5T_NATIVE_INT32, H5T_STD_I32LE);
 }
 
 void H5Writer::write_levels(const std::string& dataset, const double* part, std::size_t levels, std::size_t plane,
                             std::size_t first, std::size_t count) {
-  write_selected(dataset, part, {levels, plane}, first, count, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_selected(dataset, part, {levels, plane}, 0, first, count, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+}
+
+void H5Writer::write_part(const std::string& dataset, const double* part, const std::vector<std::size_t>& dims, std::size_t axis,
+                          std::size_t first, std::size_t count) {
+  write_selected(dataset, part, dims, axis, first, count, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
 }
 
 void H5Writer::attribute(const std::string& name, double value) {

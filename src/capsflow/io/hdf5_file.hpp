@@ -39,13 +39,17 @@ class H5Writer {
   // (count 0: none). Collective; every rank passes the same levels and plane.
   void write_levels(const std::string& dataset, const double* part, std::size_t levels, std::size_t plane, std::size_t first,
                     std::size_t count);
+  // A dataset of `dims` (slowest first) of which this rank passes the indices [first, first + count)
+  // along dimension `axis` and all of the others (count 0: none). Collective.
+  void write_part(const std::string& dataset, const double* part, const std::vector<std::size_t>& dims, std::size_t axis,
+                  std::size_t first, std::size_t count);
   void attribute(const std::string& name, double value);  // on the root group
   void close();                                           // flush, check and rename into place (WriteError)
 
  private:
   long long group_for(const std::string& dataset);
-  void write_selected(const std::string& dataset, const void* data, const std::vector<std::size_t>& dims, std::size_t first,
-                      std::size_t count, long long mem_type, long long file_type);
+  void write_selected(const std::string& dataset, const void* data, const std::vector<std::size_t>& dims, std::size_t axis,
+                      std::size_t first, std::size_t count, long long mem_type, long long file_type);
   std::filesystem::path path_, tmp_;
   MPI_Comm comm_ = MPI_COMM_NULL;  // a communicator of more than one rank, else null
   long long file_ = -1;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <variant>
 
+#include "capsflow/core/error.hpp"
 #include "capsflow/core/mpi_session.hpp"
 #include "capsflow/fluid/slab.hpp"
 #include "capsflow/fluid/slab_diagnostics.hpp"
@@ -40,28 +41,23 @@ fluid::FluidDiagnostics Simulation::fluid_diagnostics() const {
   return fluid::diagnose(grid_, flow(), base_, t_);
 }
 
-Simulation::OutputFields Simulation::output_fields() const {
-  if (!slab_) return {flow(), mu_.centre};
-  command(Command::gather_fields);
-  using fluid::Location;
-  const fluid::Slab& s = slab_->slab();
-  const MPI_Comm comm = slab_->communicator();
-  const fluid::FlowField& part = slab_->flow();
-  const bool root = mpi_rank(comm) == 0;
-  if (root && gathered_flow_.p.empty()) {
-    gathered_flow_ = fluid::FlowField(grid_);
-    unit_viscosity_.assign(grid_.size(Location::centre), 1.0);
-  }
-  // Gathered level by level in grid order (fluid::gather_whole), copied into the whole field.
-  const auto gather = [&](Location l, const fluid::RealArray& from, fluid::RealArray& into) {
-    fluid::gather_whole(grid_, s, comm, l, from, gather_buffer_);
-    if (root) std::copy(gather_buffer_.begin(), gather_buffer_.end(), into.begin());
-  };
-  gather(Location::x_face, part.u.x, gathered_flow_.u.x);
-  gather(Location::y_face, part.u.y, gathered_flow_.u.y);
-  gather(Location::z_face, part.u.z, gathered_flow_.u.z);
-  gather(Location::centre, part.p, gathered_flow_.p);
-  return {gathered_flow_, unit_viscosity_};
+io::FieldSnapshot Simulation::write_field_snapshot(const std::filesystem::path& run_dir) const {
+  if (!slab_) throw UnsupportedError("Simulation::write_field_snapshot is for MPI slabs (one process: FieldOutput::write)");
+  command(Command::write_fields);
+  std::string dir = run_dir.string();
+  if (leads_.on) broadcast(slab_->communicator(), dir);
+  if (!field_sampler_) field_sampler_.emplace(grid_, base_, cfg_.output.fields);
+  io::FieldSnapshot part = field_sampler_->sample_slab(slab_->slab(), slab_->communicator(), slab_->flow());
+  io::write_field_file(dir, steps_, t_, part, slab_->communicator());
+  return part;
+}
+
+void Simulation::follow_write_field_snapshot() const {
+  std::string dir;
+  broadcast(slab_->communicator(), dir);
+  if (!field_sampler_) field_sampler_.emplace(grid_, base_, cfg_.output.fields);
+  const io::FieldSnapshot part = field_sampler_->sample_slab(slab_->slab(), slab_->communicator(), slab_->flow());
+  io::write_field_file(dir, steps_, t_, part, slab_->communicator());
 }
 
 // One thread per capsule (sim/capsule_loop.hpp), each with its own jets. Each row depends on its

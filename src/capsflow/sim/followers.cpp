@@ -142,7 +142,7 @@ bool follow_one(MPI_Comm comm, int& exit_code) {
       switch (c) {
         case Command::step: s->step(); break;
         case Command::diagnose: (void)s->fluid_diagnostics(); break;
-        case Command::gather_fields: (void)s->output_fields(); break;
+        case Command::write_fields: s->follow_write_field_snapshot(); break;
         case Command::save_checkpoint: (void)s->save_state(""); break;
         case Command::save_spare: s->save_state_into(spare, ""); break;
         case Command::write_checkpoint: s->follow_write_checkpoint(); break;

@@ -37,7 +37,7 @@ enum class Command : int {
   retry,
   end,
   finish,
-  gather_fields,  // the whole flow on rank 0 for a fluid snapshot (Simulation::output_fields)
+  write_fields,   // every rank writes its levels of a fluid snapshot (Simulation::write_field_snapshot)
   write_checkpoint,  // every rank writes its levels into one shared file (Simulation::write_checkpoint)
   restore_latest,    // every rank reads its levels of the newest intact checkpoint
 };

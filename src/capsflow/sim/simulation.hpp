@@ -47,6 +47,8 @@
 #include "capsflow/ib/lattice.hpp"
 #include "capsflow/ib/marker_transfer.hpp"
 #include "capsflow/io/checkpoint.hpp"
+#include "capsflow/io/field_series.hpp"
+#include "capsflow/sim/field_sampling.hpp"
 #include "capsflow/fluid/viscosity.hpp"
 #include "capsflow/sim/capsule.hpp"
 #include "capsflow/sim/capsule_owners.hpp"
@@ -189,15 +191,11 @@ class Simulation {
 
   fluid::FluidDiagnostics fluid_diagnostics() const;
   std::vector<CapsuleRow> capsule_rows() const;
-  // The whole flow and the viscosity at the cell centres, for a fluid snapshot. On MPI slabs a
-  // collective call: rank 0 gets the whole fields gathered into buffers of its own (sized on the
-  // first call), the other ranks empty ones; the viscosity is then 1 everywhere (slabs run
-  // lambda = 1 only). On the whole grid, flow() and viscosity().centre themselves.
-  struct OutputFields {
-    const fluid::FlowField& flow;
-    const fluid::RealArray& viscosity_centres;
-  };
-  OutputFields output_fields() const;
+  // On MPI slabs: writes the fluid snapshot of this step, RUN/fields/step_<step>.h5, every rank its
+  // own levels of one shared file (sim/field_sampling.hpp; the viscosity is 1: slabs run lambda = 1
+  // only), and returns this rank's part (its shape and names for the XDMF series). Collective.
+  io::FieldSnapshot write_field_snapshot(const std::filesystem::path& run_dir) const;
+  void follow_write_field_snapshot() const;  // the followers' side of it in a led run
   // Volume of each capsule's limit surface at t = 0 [a^3].
   const std::vector<double>& initial_volumes() const { return initial_volume_; }
 
@@ -267,10 +265,8 @@ class Simulation {
   std::unique_ptr<IndicatorBuilder> indicator_;                       // only when lambda != 1
   fluid::RealArray indicator_field_, viscosity_excess_;               // I_c; sum_c (lambda_c - 1) I_c
   fluid::ViscosityField mu_;
-  // On slabs, rank 0's whole fields for output_fields() (empty until the first snapshot).
-  mutable fluid::FlowField gathered_flow_;
-  mutable fluid::RealArray unit_viscosity_;
-  mutable std::vector<double> gather_buffer_;
+  // On slabs, the sampler of the fluid snapshots (made at the first one).
+  mutable std::optional<FieldSampler> field_sampler_;
   int krylov_last_ = 0, krylov_max_ = 0;
   long krylov_total_ = 0;
   ib::Lattice lattice_[3];
