@@ -397,7 +397,7 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
   const config::Config cfg = config::build(config::load_file(dir.file("config.toml"), overrides));
   // The header and whole arrays first (the time step, the fingerprint): the fields are read after
   // the Simulation is built, on slabs by each rank its own levels (Simulation::restore_latest).
-  const io::CheckpointRead ck = io::read_latest_checkpoint_header(dir.path());
+  io::CheckpointRead ck = io::read_latest_checkpoint_header(dir.path());
   // A run directory of an earlier capsflow lacks the keys added since: its checkpoint carries the
   // fingerprint of the values its config.toml gives, and the new keys take their defaults.
   const bool earlier = ck.checkpoint.fingerprint != cfg.resolved.continuation_fingerprint() &&
@@ -422,10 +422,15 @@ int resume_run(const fs::path& run_dir, const std::vector<std::string>& override
     log.write("the run was started by an earlier capsflow; keys added since take their defaults: " + keys);
   }
   if (!overrides.empty()) io::write_file_atomic(dir.file("config.toml"), cfg.resolved.to_toml());
+  const std::string fingerprint = ck.checkpoint.fingerprint;
+  ck.checkpoint = io::Checkpoint{};  // (a format 1 file's header read holds its whole fields: not kept)
   sim::Simulation s(cfg, threads, dt, run_communicator(), sim::RankRole::leader);
   log_ranks(log, s, threads);
   const io::CheckpointRead restored = s.restore_latest(dir.path());
   if (restored.file != ck.file) {  // its header read, its fields did not
+    if (restored.checkpoint.fingerprint != fingerprint)
+      throw ConfigError(fmt::format("checkpoint {} was written by another configuration than {} (fingerprints {} and {})",
+                                    restored.file.string(), ck.file.string(), restored.checkpoint.fingerprint, fingerprint));
     for (const auto& skipped : restored.skipped) log.write("skipped damaged checkpoint: " + skipped);
     log.write(fmt::format("resumed from {} instead (step {}, t = {})", restored.file.filename().string(), s.steps(), s.time()));
   }

@@ -47,8 +47,6 @@ std::uint64_t mix_header(const Checkpoint& c) {
 // The digests of a field's levels, in level order: this rank's, and on a communicator every rank's
 // gathered (the ranks' ranges, each placed at its first level).
 std::vector<std::uint64_t> level_digests(const FieldLevels& f, const std::vector<double>& part, MPI_Comm comm) {
-  if (part.size() != f.count * f.plane)
-    throw IoError(fmt::format("checkpoint field {} holds {} values, not {} levels of {}", f.name, part.size(), f.count, f.plane));
   std::vector<std::uint64_t> mine(f.count);
   for (std::size_t k = 0; k < f.count; ++k) mine[k] = fnv1a(fnv_offset, part.data() + k * f.plane, f.plane * sizeof(double));
   if (comm == MPI_COMM_NULL) return mine;
@@ -67,6 +65,11 @@ std::vector<std::uint64_t> level_digests(const FieldLevels& f, const std::vector
 }  // namespace
 
 std::uint64_t checkpoint_checksum(const Checkpoint& c, MPI_Comm comm) {
+  on_every_rank(comm != MPI_COMM_NULL && mpi_size(comm) > 1 ? comm : MPI_COMM_NULL, [&] {  // before the collective digests
+    for (const auto& [name, v] : c.arrays)
+      if (const FieldLevels* f = c.field(name); f != nullptr && v.size() != f->count * f->plane)
+        throw IoError(fmt::format("checkpoint field {} holds {} values, not {} levels of {}", name, v.size(), f->count, f->plane));
+  });
   std::uint64_t h = mix_header(c);
   for (const auto& [name, v] : c.arrays) {
     h = fnv1a(h, name.data(), name.size());
@@ -268,7 +271,10 @@ fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c, int keep
     if (name.find('\n') != std::string::npos || name.find('/') != std::string::npos)
       throw IoError("checkpoint array names may not contain '/' or newlines");
   const fs::path file = dir / fmt::format("step_{:09d}.h5", c.step);
-  const std::uint64_t sum = checkpoint_checksum(c, comm);
+  std::uint64_t sum = checkpoint_checksum(c, comm);
+  // Rank 0's whole arrays are the ones written: its sum is the file's (the ranks' copies are the
+  // same bits, but a rank that differed must not make every checkpoint fail its read-back).
+  if (comm != MPI_COMM_NULL) mpi_check(MPI_Bcast(&sum, 1, MPI_UINT64_T, 0, comm), "MPI_Bcast (checkpoint checksum)");
   {
     H5Writer h5(file, comm);
     const double header[5] = {static_cast<double>(c.step), c.t, static_cast<double>(sum >> 32),

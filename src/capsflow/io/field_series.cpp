@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "capsflow/core/agreed_errors.hpp"
 #include "capsflow/core/error.hpp"
 #include "capsflow/io/hdf5_file.hpp"
 #include "capsflow/io/run_directory.hpp"
@@ -82,6 +83,12 @@ void write_field_file(const fs::path& run_dir, long step, double t, const FieldS
   const FieldSnapshot f = as_volume(snapshot);
   const std::size_t nx = f.shape[2], ny = f.shape[1], rows = snapshot.rows();
   const std::size_t n = f.shape[0] * rows * nx;  // samples held here
+  on_every_rank(comm, [&] {  // (before any collective call: a rank alone in error must not leave the others waiting)
+    for (const auto& [name, values] : f.scalars)
+      if (values.size() != n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), n));
+    for (const auto& [name, values] : f.vectors)
+      if (values.size() != 3 * n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), 3 * n));
+  });
   H5Writer h5(run_dir / field_file(step), comm);
   h5.attribute("time", t);
   h5.attribute("step", static_cast<double>(step));
@@ -96,14 +103,8 @@ void write_field_file(const fs::path& run_dir, long step, double t, const FieldS
   std::vector<std::size_t> vector_dims = f.shape;
   vector_dims.push_back(3);
   // Each rank's rows are a slab of the y-axis (dimension 1 of (Nz, Ny, Nx)).
-  for (const auto& [name, values] : f.scalars) {
-    if (values.size() != n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), n));
-    h5.write_part("/" + name, values.data(), f.shape, 1, f.y_first, rows);
-  }
-  for (const auto& [name, values] : f.vectors) {
-    if (values.size() != 3 * n) throw IoError(fmt::format("field {} has {} values, not {}", name, values.size(), 3 * n));
-    h5.write_part("/" + name, values.data(), vector_dims, 1, f.y_first, rows);
-  }
+  for (const auto& [name, values] : f.scalars) h5.write_part("/" + name, values.data(), f.shape, 1, f.y_first, rows);
+  for (const auto& [name, values] : f.vectors) h5.write_part("/" + name, values.data(), vector_dims, 1, f.y_first, rows);
   h5.close();
 }
 

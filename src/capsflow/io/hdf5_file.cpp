@@ -88,9 +88,16 @@ H5Writer::H5Writer(std::filesystem::path path, MPI_Comm comm) : path_(std::move(
   file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
   H5Pclose(fapl);
   H5Pclose(fcpl);
-  on_every_rank(comm_, [&] {
-    if (file_ < 0) fail_write(path_, "cannot create the temporary file " + tmp_.filename().string());
-  });
+  try {
+    on_every_rank(comm_, [&] {
+      if (file_ < 0) fail_write(path_, "cannot create the temporary file " + tmp_.filename().string());
+    });
+  } catch (...) {  // (no destructor runs for a constructor that throws)
+    if (file_ >= 0) H5Fclose(file_);
+    std::error_code ec;
+    if (comm_ == MPI_COMM_NULL || mpi_rank(comm_) == 0) std::filesystem::remove(tmp_, ec);
+    throw;
+  }
 }
 
 H5Writer::~H5Writer() {
@@ -124,35 +131,49 @@ long long H5Writer::group_for(const std::string& dataset) {
 // joins the call.
 void H5Writer::write_selected(const std::string& dataset, const void* data, const std::vector<std::size_t>& dims,
                               std::size_t axis, std::size_t first, std::size_t count, long long mem_type, long long file_type) {
+  std::vector<hsize_t> size(dims.begin(), dims.end()), start(dims.size(), 0), part(size);
+  if (!size.empty()) start.at(axis) = first, part.at(axis) = count;
+  hid_t space = -1, set = -1;
+  const auto release = [&] {
+    if (set >= 0) H5Dclose(set);
+    if (space >= 0) H5Sclose(space);
+  };
+  // The groups and the dataset first, agreed: a rank that could not create them must not leave the
+  // others alone in the collective write.
   std::exception_ptr error;
   try {
-    std::vector<hsize_t> size(dims.begin(), dims.end()), start(dims.size(), 0), part(size);
-    if (!size.empty()) start.at(axis) = first, part.at(axis) = count;
     const hid_t loc = group_for(dataset);
-    const hid_t space = H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr);
+    space = H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr);
     const hid_t dcpl = untimed(H5P_DATASET_CREATE);
     // Storage allocated at creation, as parallel HDF5 must, and never filled (every value is written):
     // one process and P ranks then store the same dataset header, and the file does not depend on P.
     H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
     H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
-    const hid_t set = H5Dcreate2(loc, dataset.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    set = H5Dcreate2(loc, dataset.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
     H5Pclose(dcpl);
-    const bool none = size.empty() ? false : count == 0;
-    const hid_t memory = H5Screate_simple(static_cast<int>(part.size()), part.data(), nullptr);
-    if (none) H5Sselect_none(memory), H5Sselect_none(space);
-    else if (!size.empty()) H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, part.data(), nullptr);
-    const hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
-    if (comm_ != MPI_COMM_NULL) H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
-    const herr_t status = set < 0 ? -1 : H5Dwrite(set, mem_type, memory, space, dxpl, data);
-    H5Pclose(dxpl);
-    H5Sclose(memory);
-    if (set >= 0) H5Dclose(set);
-    H5Sclose(space);
-    if (status < 0) fail_write(path_, "cannot write dataset " + dataset);
+    if (set < 0) fail_write(path_, "cannot create dataset " + dataset);
   } catch (const Error&) {
     error = std::current_exception();
   }
-  rethrow_agreed(comm_, error);
+  try {
+    rethrow_agreed(comm_, error);
+  } catch (...) {
+    release();
+    throw;
+  }
+  const bool none = size.empty() ? false : count == 0;
+  const hid_t memory = H5Screate_simple(static_cast<int>(part.size()), part.data(), nullptr);
+  if (none) H5Sselect_none(memory), H5Sselect_none(space);
+  else if (!size.empty()) H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, part.data(), nullptr);
+  const hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
+  if (comm_ != MPI_COMM_NULL) H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
+  const herr_t status = H5Dwrite(set, mem_type, memory, space, dxpl, data);
+  H5Pclose(dxpl);
+  H5Sclose(memory);
+  release();
+  on_every_rank(comm_, [&] {
+    if (status < 0) fail_write(path_, "cannot write dataset " + dataset);
+  });
 }
 
 namespace {
@@ -186,13 +207,16 @@ void H5Writer::write_part(const std::string& dataset, const double* part, const 
   write_selected(dataset, part, dims, axis, first, count, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
 }
 
+// On a communicator every rank writes the same value (HDF5's rule for attributes), the outcome agreed.
 void H5Writer::attribute(const std::string& name, double value) {
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t attr = H5Acreate2(file_, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
   const herr_t status = attr < 0 ? -1 : H5Awrite(attr, H5T_NATIVE_DOUBLE, &value);
   if (attr >= 0) H5Aclose(attr);
   H5Sclose(space);
-  if (status < 0) fail_write(path_, "cannot write attribute " + name);
+  on_every_rank(comm_, [&] {
+    if (status < 0) fail_write(path_, "cannot write attribute " + name);
+  });
 }
 
 void H5Writer::close() {

@@ -1,5 +1,6 @@
 #include "capsflow/sim/field_sampling.hpp"
 
+#include "capsflow/core/agreed_errors.hpp"
 #include "capsflow/core/error.hpp"
 
 namespace capsflow::sim {
@@ -70,16 +71,18 @@ io::FieldSnapshot FieldSampler::sample_slab(const fluid::Slab& slab, MPI_Comm co
   halos_->y.fill(part.u.y, ghosted_.u.y);
   halos_->z.fill(part.u.z, ghosted_.u.z);
   halos_->p.fill(part.p, ghosted_.p);
+  fluid::Grid local = grid_;  // hy stays Ly/Ny
+  local.ny = halos_->p.levels();
+  on_every_rank(comm, [&] {  // (every rank, those without levels too: a collective call)
+    if (slab.nj > 0 && (halos_->y.first() != halos_->p.first() || halos_->y.levels() != local.ny + 1))
+      throw IoError("field snapshot on slabs: the y-face halo does not match the cells'");
+  });
   if (slab.nj == 0) {  // no levels: nothing to sample, but the collective write still to join
     io::FieldSnapshot s = frame(std::pair<std::size_t, std::size_t>(static_cast<std::size_t>(slab.j0), 0));
     s.scalars = {{"pressure", {}}, {"viscosity", {}}};
     s.vectors = {{"velocity", {}}, {"vorticity", {}}};
     return s;
   }
-  fluid::Grid local = grid_;  // hy stays Ly/Ny
-  local.ny = halos_->p.levels();
-  if (halos_->y.first() != halos_->p.first() || halos_->y.levels() != local.ny + 1)
-    throw Error(ErrorCategory::io, "field snapshot on slabs: the y-face halo does not match the cells'");
   fluid::velocity_at_centres(local, ghosted_.u, velocity_);
   fluid::vorticity_at_centres(local, ghosted_.u, base_, vorticity_);
   unit_viscosity_.assign(local.size(Location::centre), 1.0);

@@ -163,7 +163,7 @@ class Simulation {
                                          int keep = 2) const;
   // Restores the newest intact checkpoint of RUN (io::read_latest_checkpoint), each rank of slabs
   // reading its own levels of the fields; IoError on every rank when none fits. Returns what was
-  // read (the file, those passed over) without its arrays.
+  // read (the file, those passed over, the checkpoint's fingerprint, step and time) without its arrays.
   io::CheckpointRead restore_latest(const std::filesystem::path& run_dir);
   // The followers' side of those two calls in a led run (sim/followers.cpp).
   void follow_write_checkpoint() const;

@@ -112,6 +112,7 @@ io::CheckpointRead Simulation::restore_latest(const std::filesystem::path& run_d
   if (!slab_) {
     io::CheckpointRead r = io::read_latest_checkpoint(run_dir);
     restore_state(r.checkpoint);
+    r.checkpoint.arrays.clear(), r.checkpoint.fields.clear();  // (whole fields: not kept)
     return r;
   }
   command(Command::restore_latest);
@@ -131,12 +132,14 @@ io::CheckpointRead Simulation::restore_latest_part(const std::filesystem::path& 
   const io::LevelChoice own = [&](const std::string& name, std::size_t levels) -> std::optional<io::LevelRange> {
     const auto l = SlabCoupling::field_location(name);
     if (!l) return std::nullopt;
+    if (levels != static_cast<std::size_t>(grid_.levels(*l)))
+      throw IoError(fmt::format("checkpoint field {} has {} levels, this grid {} (grid.cells)", name, levels, grid_.levels(*l)));
     const std::size_t count = own_levels(*l);
     return io::LevelRange{std::min(static_cast<std::size_t>(s.j0), levels), count};
   };
   io::CheckpointRead r = io::read_latest_checkpoint(run_dir, slab_->communicator(), own);
   on_every_rank(slab_->communicator(), [&] { restore_state_impl(r.checkpoint); });
-  r.checkpoint = io::Checkpoint{};  // (its whole arrays: not kept)
+  r.checkpoint.arrays.clear(), r.checkpoint.fields.clear();  // (the fingerprint, step and time are kept)
   return r;
 }
 
