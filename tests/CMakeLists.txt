@@ -145,3 +145,4 @@ capsflow_mpi_test(test_slab_transfer sim.slab_transfer SOURCES sim/slab_transfer
 capsflow_mpi_test(test_slab_simulation sim.slab_simulation SOURCES sim/slab_simulation_test.cpp LIBS capsflow_sim)
 capsflow_mpi_test(test_capsule_owners sim.capsule_owners SOURCES sim/capsule_owners_test.cpp LIBS capsflow_sim)
 capsflow_mpi_test(test_checkpoint_parts io.checkpoint_parts SOURCES io/checkpoint_parts_test.cpp LIBS capsflow_io)
+capsflow_mpi_test(test_agreed_errors core.agreed_errors SOURCES core/agreed_errors_test.cpp LIBS capsflow_core)
