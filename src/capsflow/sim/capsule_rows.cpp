@@ -44,20 +44,18 @@ fluid::FluidDiagnostics Simulation::fluid_diagnostics() const {
 io::FieldSnapshot Simulation::write_field_snapshot(const std::filesystem::path& run_dir) const {
   if (!slab_) throw UnsupportedError("Simulation::write_field_snapshot is for MPI slabs (one process: FieldOutput::write)");
   command(Command::write_fields);
-  std::string dir = run_dir.string();
-  if (leads_.on) broadcast(slab_->communicator(), dir);
+  return write_field_levels(run_dir.string(), leads_.on);
+}
+
+void Simulation::follow_write_field_snapshot() const { (void)write_field_levels({}, true); }
+
+// In a led run rank 0 sends the followers the directory; then every rank samples and writes its rows.
+io::FieldSnapshot Simulation::write_field_levels(std::string dir, bool from_leader) const {
+  if (from_leader) broadcast(slab_->communicator(), dir);
   if (!field_sampler_) field_sampler_.emplace(grid_, base_, cfg_.output.fields);
   io::FieldSnapshot part = field_sampler_->sample_slab(slab_->slab(), slab_->communicator(), slab_->flow());
   io::write_field_file(dir, steps_, t_, part, slab_->communicator());
   return part;
-}
-
-void Simulation::follow_write_field_snapshot() const {
-  std::string dir;
-  broadcast(slab_->communicator(), dir);
-  if (!field_sampler_) field_sampler_.emplace(grid_, base_, cfg_.output.fields);
-  const io::FieldSnapshot part = field_sampler_->sample_slab(slab_->slab(), slab_->communicator(), slab_->flow());
-  io::write_field_file(dir, steps_, t_, part, slab_->communicator());
 }
 
 // One thread per capsule (sim/capsule_loop.hpp), each with its own jets. Each row depends on its

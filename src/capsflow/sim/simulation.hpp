@@ -255,7 +255,11 @@ class Simulation {
   void save_field(io::Checkpoint& c, std::vector<double>& values, const std::string& name, fluid::Location l,
                   const fluid::RealArray& part, FlowPart how) const;
   std::size_t own_levels(fluid::Location l) const;
-  io::CheckpointRead restore_latest_part(const std::filesystem::path& run_dir);
+  // The collective part of write_checkpoint, restore_latest and write_field_snapshot on slabs, the
+  // arguments first sent from rank 0 in a led run (on the followers they arrive).
+  std::filesystem::path write_own_levels(std::string dir, std::string fingerprint, int keep, bool from_leader) const;
+  io::CheckpointRead restore_own_levels(std::string run_dir, bool from_leader);
+  io::FieldSnapshot write_field_levels(std::string dir, bool from_leader) const;
   void restore_state_impl(const io::Checkpoint& c);
   std::unique_ptr<fluid::NavierStokes> ns_;
   fluid::StaggeredVector f_;

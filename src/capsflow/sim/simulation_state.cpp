@@ -76,34 +76,27 @@ void Simulation::save_state_into(io::Checkpoint& c, const std::string& fingerpri
 }
 
 // On slabs every rank writes its own levels of the fields into the one shared file (parallel HDF5,
-// io/checkpoint.hpp): no rank holds a whole grid. The followers get the directory and the
-// fingerprint, which the checksum covers on every rank.
+// io/checkpoint.hpp): no rank holds a whole grid.
 std::filesystem::path Simulation::write_checkpoint(const std::filesystem::path& run_dir, const std::string& fingerprint,
                                                    int keep) const {
   if (!slab_) return io::write_checkpoint(run_dir, save_state(fingerprint), keep);
   command(Command::write_checkpoint);
-  std::string dir = run_dir.string(), fp = fingerprint;
-  double kept = keep;
-  if (leads_.on) {
-    broadcast(slab_->communicator(), dir);
-    broadcast(slab_->communicator(), fp);
-    mpi_check(MPI_Bcast(&kept, 1, MPI_DOUBLE, 0, slab_->communicator()), "MPI_Bcast (checkpoint)");
-  }
-  io::Checkpoint c;
-  save_state_impl(c, fp, FlowPart::own_levels);
-  return io::write_checkpoint(dir, c, static_cast<int>(kept), slab_->communicator());
+  return write_own_levels(run_dir.string(), fingerprint, keep, leads_.on);
 }
 
-// The followers' side of write_checkpoint in a led run: rank 0 sends what they need.
-void Simulation::follow_write_checkpoint() const {
-  std::string dir, fp;
-  double kept = 0;
-  broadcast(slab_->communicator(), dir);
-  broadcast(slab_->communicator(), fp);
-  mpi_check(MPI_Bcast(&kept, 1, MPI_DOUBLE, 0, slab_->communicator()), "MPI_Bcast (checkpoint)");
+void Simulation::follow_write_checkpoint() const { (void)write_own_levels({}, {}, 0, true); }
+
+// In a led run (`from_leader`) rank 0 sends the followers the directory, the fingerprint (which the
+// checksum covers on every rank) and the number kept; then every rank writes.
+std::filesystem::path Simulation::write_own_levels(std::string dir, std::string fingerprint, int keep, bool from_leader) const {
+  if (from_leader) {
+    broadcast(slab_->communicator(), dir);
+    broadcast(slab_->communicator(), fingerprint);
+    mpi_check(MPI_Bcast(&keep, 1, MPI_INT, 0, slab_->communicator()), "MPI_Bcast (checkpoint)");
+  }
   io::Checkpoint c;
-  save_state_impl(c, fp, FlowPart::own_levels);
-  (void)io::write_checkpoint(dir, c, static_cast<int>(kept), slab_->communicator());
+  save_state_impl(c, fingerprint, FlowPart::own_levels);
+  return io::write_checkpoint(dir, c, keep, slab_->communicator());
 }
 
 // On slabs each rank reads its own levels of the fields from the file (a file of format 1, whose
@@ -116,18 +109,13 @@ io::CheckpointRead Simulation::restore_latest(const std::filesystem::path& run_d
     return r;
   }
   command(Command::restore_latest);
-  std::string dir = run_dir.string();
-  if (leads_.on) broadcast(slab_->communicator(), dir);
-  return restore_latest_part(dir);
+  return restore_own_levels(run_dir.string(), leads_.on);
 }
 
-io::CheckpointRead Simulation::follow_restore_latest() {
-  std::string dir;
-  broadcast(slab_->communicator(), dir);
-  return restore_latest_part(dir);
-}
+io::CheckpointRead Simulation::follow_restore_latest() { return restore_own_levels({}, true); }
 
-io::CheckpointRead Simulation::restore_latest_part(const std::filesystem::path& run_dir) {
+io::CheckpointRead Simulation::restore_own_levels(std::string run_dir, bool from_leader) {
+  if (from_leader) broadcast(slab_->communicator(), run_dir);
   const fluid::Slab& s = slab_->slab();
   const io::LevelChoice own = [&](const std::string& name, std::size_t levels) -> std::optional<io::LevelRange> {
     const auto l = SlabCoupling::field_location(name);
