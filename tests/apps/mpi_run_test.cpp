@@ -86,6 +86,29 @@ TEST_F(MpiRun, ARankWithoutLevelsJoinsTheSharedFilesOfOneProcess) {
   }
 }
 
+// A capsule with a viscosity contrast (Fig. 8's lambda = 2 at Re = 0.01) on 3 ranks: the run's
+// files are one process's, the fluid snapshots' viscosity included (mu sampled on each rank's
+// levels), the log reports the GMRES iterations, and a checkpoint of 3 ranks resumes on 2.
+TEST_F(MpiRun, AViscosityContrastOnThreeRanksIsTheRunOfOneProcess) {
+  const std::string args = kCase + "--set capsule[0].viscosity_ratio=2.0 --set flow.Re=0.01 --set time.t_end=0.5 " +
+                           "--set output.fields_every=6 --set output.fields=\\\"volume\\\" --out ";
+  const Result one = alone("run " + args + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Result three = on_ranks(3, "run " + args + (dir / "three").string());
+  ASSERT_EQ(three.code, 0) << three.output;
+  for (const char* f : {"capsules.csv", "fluid.csv", "fields/step_000006.h5"}) {
+    ASSERT_TRUE(fs::exists(dir / "three" / f)) << f;
+    EXPECT_EQ(read(dir / "one" / f), read(dir / "three" / f)) << f << " differs";
+  }
+  EXPECT_NE(read(dir / "three" / "log.txt").find("GMRES"), std::string::npos);
+  // Stopped half-way on 3 ranks and resumed on 2: the run that never stopped.
+  const std::string halfway = std::string(args).replace(args.find("time.t_end=0.5"), 14, "time.t_end=0.25");
+  ASSERT_EQ(on_ranks(3, "run " + halfway + (dir / "parts").string()).code, 0);
+  const Result rest = on_ranks(2, "resume " + (dir / "parts").string() + " --no-plots --set time.t_end=0.5");
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  for (const char* f : {"capsules.csv", "fluid.csv"}) EXPECT_EQ(read(dir / "one" / f), read(dir / "parts" / f)) << f;
+}
+
 // The shipped small suspension (6 red cells, Navier-Stokes at Re = 0.001, repulsion, separation,
 // volume correction) on 2 ranks.
 TEST_F(MpiRun, TheSmallSuspensionOnTwoRanksIsTheRunOfOneProcess) {
@@ -152,11 +175,7 @@ TEST_F(MpiRun, ACheckpointThatCannotBeWrittenStopsEveryRankAndKeepsTheOlderOne) 
   }
 }
 
-TEST_F(MpiRun, WhatRanksDoNotDoYetIsRefusedBeforeARunDirectoryExists) {
-  const Result lambda = on_ranks(2, "run --out " + (dir / "lambda").string() + " " + kCase + "--set capsule[0].viscosity_ratio=5.0");
-  EXPECT_EQ(lambda.code, 5) << lambda.output;
-  EXPECT_NE(lambda.output.find("capsule[0].viscosity_ratio"), std::string::npos) << lambda.output;
-  EXPECT_FALSE(fs::exists(dir / "lambda"));
+TEST_F(MpiRun, WhatRanksCannotDoIsRefusedBeforeARunDirectoryExists) {
   const Result thin = on_ranks(9, "run --out " + (dir / "thin").string() + " " + kCase + "--set grid.cells=[24,8,24]");
   EXPECT_EQ(thin.code, 2) << thin.output;
   EXPECT_NE(thin.output.find("cannot be split into 9 slabs"), std::string::npos) << thin.output;

@@ -12,3 +12,4 @@ capsflow_test(test_fluid_centre_fields LABEL unit SOURCES centre_fields_test.cpp
 capsflow_test(test_fluid_base_flow LABEL unit SOURCES base_flow_test.cpp LIBS capsflow_fluid)
 
 capsflow_mpi_test(test_fluid_slab_stokes fluid.slab_stokes SOURCES slab_stokes_test.cpp LIBS capsflow_fluid)
+capsflow_mpi_test(test_fluid_slab_viscosity fluid.slab_viscosity SOURCES slab_viscosity_test.cpp LIBS capsflow_fluid)

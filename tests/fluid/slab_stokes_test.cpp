@@ -15,20 +15,14 @@
 #include "capsflow/core/error.hpp"
 #include "capsflow/core/mpi_session.hpp"
 #include "capsflow/fluid/stokes.hpp"
+#include "pseudo_random.hpp"
 
 using namespace capsflow;
 using namespace capsflow::fluid;
 
 namespace {
 
-// The same pseudo-random force on every rank, from the index alone.
-double value_at(std::uint64_t i, std::uint64_t salt) {
-  std::uint64_t z = i * 0x9E3779B97F4A7C15ull + salt;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53 * 2.0 - 1.0;
-}
+using test_fields::value_at;
 
 StaggeredVector whole_force(const Grid& g) {
   StaggeredVector f(g);

@@ -83,6 +83,35 @@ TEST(SlabSimulation, TheVelocityCorrections) {
   expect_same_steps(small({"ib.velocity_correction=\"smoothing\"", "flow.base=\"poiseuille\"", "flow.Re=0.001"}), 4, 1);
 }
 
+// A viscosity contrast in Stokes and Navier-Stokes flow: the indicator built on each rank's levels (its normals
+// spread there, the face above from the next rank, the Poisson solve on slabs, the walls' mean from
+// two ranks), mu averaged to the edges across the slab boundaries, and the GMRES on slabs with dot
+// products gathered in level order: the whole grid's iterations and capsule, bit for bit. Catches:
+// an indicator's level missing or doubled at a slab boundary, an edge of mu averaged without the
+// level below, a dot product of one rank's levels (another iteration count), a rank's mu not in
+// the layout the solver reads. Also with two threads per rank and with two capsules of different
+// ratios (mu = 1 + sum of the excesses), and the viscosity in the Krylov counters.
+TEST(SlabSimulation, AViscosityContrast) {
+  expect_same_steps(small({"capsule[0].viscosity_ratio=5.0"}), 3, 1);
+  // Navier-Stokes: the explicit half with mu (Crank-Nicolson), and the implicit half's GMRES with
+  // alpha = Re/dt; backward Euler at the paper's Re (Fig. 8: Re = 0.01, lambda = 2).
+  expect_same_steps(small({"capsule[0].viscosity_ratio=2.0", "flow.Re=1.0"}), 3, 1);
+  expect_same_steps(small({"capsule[0].viscosity_ratio=2.0", "flow.Re=0.01"}), 2, 2);
+  expect_same_steps(small({"capsule[0].viscosity_ratio=0.2", "ib.velocity_correction=\"full\""}), 2, 2);
+  const auto pair = config::build(config::load_string(
+      "[[capsule]]\n[[capsule]]\n", "a pair",
+      {"domain.size=[8.0, 8.0, 8.0]", "grid.cells=[24, 24, 24]", "time.t_end=1.0", "solver.fft_planning=\"estimate\"",
+       "capsule[0].level=2", "capsule[1].level=2", "capsule[0].center=[-1.5, 0.6, 0.0]",
+       "capsule[1].center=[1.5, -0.6, 0.0]", "capsule[0].viscosity_ratio=3.0", "capsule[1].viscosity_ratio=0.5"}));
+  expect_same_steps(pair, 2, 1);
+  sim::Simulation whole(pair, 1), slabs(pair, 1, std::nullopt, MPI_COMM_WORLD);
+  whole.step();
+  slabs.step();
+  EXPECT_TRUE(slabs.variable_viscosity());
+  EXPECT_GT(slabs.last_krylov_iterations(), 1);
+  EXPECT_EQ(slabs.last_krylov_iterations(), whole.last_krylov_iterations());
+}
+
 TEST(SlabSimulation, PoiseuilleAndTwoThreadsPerRank) {
   expect_same_steps(small({"flow.base=\"poiseuille\"", "capsule[0].center=[0.0, 1.3, 0.0]"}), 4, 2);
 }
@@ -212,16 +241,8 @@ TEST(SlabSimulation, ARetryFromTheStateInMemoryGoesOnAsOnTheWholeGrid) {
   EXPECT_EQ(fluid::fluid_csv_row(whole.fluid_diagnostics()), fluid::fluid_csv_row(slabs.fluid_diagnostics()));
 }
 
-TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefusedWithItsKey) {
-  auto refused = [](const std::vector<std::string>& o, const std::string& key) {
-    try {
-      sim::Simulation s(small(o), 1, std::nullopt, MPI_COMM_WORLD);
-      ADD_FAILURE() << key << " was accepted on slabs";
-    } catch (const UnsupportedError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  };
-  refused({"capsule[0].viscosity_ratio=5.0"}, "capsule[0].viscosity_ratio");
+// A whole-grid state handed to a slab run (a restore that is not a checkpoint file) is refused.
+TEST(SlabSimulation, WhatSlabsDoNotDoYetIsRefused) {
   sim::Simulation s(small({}), 1, std::nullopt, MPI_COMM_WORLD);
   EXPECT_THROW(s.start_from(s.save_state("x"), "another run"), UnsupportedError);
 }

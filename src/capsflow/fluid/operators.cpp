@@ -56,33 +56,35 @@ namespace {
 struct SecondDifferences {
   double x, y, z;
 };
-inline SecondDifferences centred_second_differences(const Grid& g, const RealArray& f, double ub, double ut, int j, int i,
-                                                    int k) {
-  const double fc = f[g.index(j, i, k)];
-  const double fb = j > 0 ? f[g.index(j - 1, i, k)] : 2 * ub - fc;
-  const double ft = j + 1 < g.ny ? f[g.index(j + 1, i, k)] : 2 * ut - fc;
-  return {f[g.index(j, up(i, g.nx), k)] - 2 * fc + f[g.index(j, dn(i, g.nx), k)], ft - 2 * fc + fb,
-          f[g.index(j, i, up(k, g.nz))] - 2 * fc + f[g.index(j, i, dn(k, g.nz))]};
+inline SecondDifferences centred_second_differences(const Grid& g, const double* f, int first, double ub, double ut,
+                                                    int j, int i, int k) {
+  auto at = [&g, first](int jj, int ii, int kk) { return g.index(jj - first, ii, kk); };  // f's row 0: level first
+  const double fc = f[at(j, i, k)];
+  const double fb = j > 0 ? f[at(j - 1, i, k)] : 2 * ub - fc;
+  const double ft = j + 1 < g.ny ? f[at(j + 1, i, k)] : 2 * ut - fc;
+  return {f[at(j, up(i, g.nx), k)] - 2 * fc + f[at(j, dn(i, g.nx), k)], ft - 2 * fc + fb,
+          f[at(j, i, up(k, g.nz))] - 2 * fc + f[at(j, i, dn(k, g.nz))]};
 }
 
 // The same at an interior y-face (j in 1..Ny-1) of the v-component: its neighbours in y are
 // stored, the wall levels included.
-inline SecondDifferences face_second_differences(const Grid& g, const RealArray& v, int j, int i, int k) {
-  const double fc = v[g.index(j, i, k)];
-  return {v[g.index(j, up(i, g.nx), k)] - 2 * fc + v[g.index(j, dn(i, g.nx), k)],
-          v[g.index(j + 1, i, k)] - 2 * fc + v[g.index(j - 1, i, k)],
-          v[g.index(j, i, up(k, g.nz))] - 2 * fc + v[g.index(j, i, dn(k, g.nz))]};
+inline SecondDifferences face_second_differences(const Grid& g, const double* v, int first, int j, int i, int k) {
+  auto at = [&g, first](int jj, int ii, int kk) { return g.index(jj - first, ii, kk); };
+  const double fc = v[at(j, i, k)];
+  return {v[at(j, up(i, g.nx), k)] - 2 * fc + v[at(j, dn(i, g.nx), k)], v[at(j + 1, i, k)] - 2 * fc + v[at(j - 1, i, k)],
+          v[at(j, i, up(k, g.nz))] - 2 * fc + v[at(j, i, dn(k, g.nz))]};
 }
 
 // Lap of a field on the centre levels in y (x- or z-faces) with wall values ub, ut via ghosts.
-void laplacian_centred(const Grid& g, const RealArray& f, double ub, double ut, RealArray& lap) {
+void laplacian_centred(const Grid& g, const double* f, int first, double ub, double ut, double* lap, int out_first,
+                       ItemRange cells) {
   const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
 #pragma omp parallel for schedule(static) if (worth_threads(g))
-  for (int j = 0; j < g.ny; ++j)
+  for (int j = cells.begin; j < cells.end; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
-        const SecondDifferences d = centred_second_differences(g, f, ub, ut, j, i, k);
-        lap[g.index(j, i, k)] = d.x * ihx2 + d.y * ihy2 + d.z * ihz2;
+        const SecondDifferences d = centred_second_differences(g, f, first, ub, ut, j, i, k);
+        lap[g.index(j - out_first, i, k)] = d.x * ihx2 + d.y * ihy2 + d.z * ihz2;
       }
 }
 
@@ -93,7 +95,7 @@ void sharpen_centred(const Grid& g, const RealArray& f, double ub, double ut, do
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
         const std::size_t c = g.index(j, i, k);
-        const SecondDifferences d = centred_second_differences(g, f, ub, ut, j, i, k);
+        const SecondDifferences d = centred_second_differences(g, f.data(), 0, ub, ut, j, i, k);
         out[c] = f[c] - beta * (d.x + d.y + d.z);
       }
 }
@@ -102,20 +104,27 @@ void sharpen_centred(const Grid& g, const RealArray& f, double ub, double ut, do
 
 void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top,
                StaggeredVector& lap) {
-  laplacian_centred(g, u.x, u_wall_bottom, u_wall_top, lap.x);
-  laplacian_centred(g, u.z, 0.0, 0.0, lap.z);
+  laplacian_levels(g, {u.x.data(), u.y.data(), u.z.data()}, 0, u_wall_bottom, u_wall_top,
+                   {lap.x.data(), lap.y.data(), lap.z.data()}, 0, {0, g.ny}, {0, g.ny + 1});
+}
+
+void laplacian_levels(const Grid& g, const std::array<const double*, 3>& u, int first, double u_wall_bottom,
+                      double u_wall_top, const std::array<double*, 3>& lap, int out_first, ItemRange cells,
+                      ItemRange faces) {
+  laplacian_centred(g, u[0], first, u_wall_bottom, u_wall_top, lap[0], out_first, cells);
+  laplacian_centred(g, u[2], first, 0.0, 0.0, lap[2], out_first, cells);
   const double ihx2 = 1 / (g.hx * g.hx), ihy2 = 1 / (g.hy * g.hy), ihz2 = 1 / (g.hz * g.hz);
 #pragma omp parallel for schedule(static) if (worth_threads(g))
-  for (int j = 0; j <= g.ny; ++j)
+  for (int j = faces.begin; j < faces.end; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
-        const std::size_t c = g.index(j, i, k);
+        const std::size_t c = g.index(j - out_first, i, k);
         if (j == 0 || j == g.ny) {
-          lap.y[c] = 0.0;
+          lap[1][c] = 0.0;
           continue;
         }
-        const SecondDifferences d = face_second_differences(g, u.y, j, i, k);
-        lap.y[c] = d.x * ihx2 + d.y * ihy2 + d.z * ihz2;
+        const SecondDifferences d = face_second_differences(g, u[1], first, j, i, k);
+        lap[1][c] = d.x * ihx2 + d.y * ihy2 + d.z * ihz2;
       }
 }
 
@@ -169,7 +178,7 @@ void sharpen(const Grid& g, const StaggeredVector& u, double u_wall_bottom, doub
           out.y[c] = f;
           continue;
         }
-        const SecondDifferences d = face_second_differences(g, u.y, j, i, k);
+        const SecondDifferences d = face_second_differences(g, u.y.data(), 0, j, i, k);
         out.y[c] = f - beta * (d.x + d.y + d.z);
       }
 }

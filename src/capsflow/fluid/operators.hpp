@@ -7,6 +7,8 @@
 // the walls and see the wall velocity through the ghost value u_{-1} = 2 u_wall - u_0 (second-order
 // globally). Inputs are total velocities; wall speeds are those of Grid (u = -+Ly/2, v = w = 0).
 // Units: a derivative divides by length.
+#include <array>
+
 #include "capsflow/core/thread_share.hpp"
 #include "capsflow/fluid/grid.hpp"
 
@@ -23,6 +25,12 @@ void gradient(const Grid& g, const RealArray& p, StaggeredVector& grad);
 // y-component on interior faces only (wall levels set to 0).
 void laplacian(const Grid& g, const StaggeredVector& u, double u_wall_bottom, double u_wall_top,
                StaggeredVector& lap);
+// The same on some levels (MPI slabs): u's rows from the whole grid's level `first` (one halo level
+// on each side of what is computed), lap's from `out_first`; x and z on the cell levels `cells`, y
+// on the faces `faces` (0 on a wall face). The whole grid's arithmetic, so the same bits.
+void laplacian_levels(const Grid& g, const std::array<const double*, 3>& u, int first, double u_wall_bottom,
+                      double u_wall_top, const std::array<double*, 3>& lap, int out_first, ItemRange cells,
+                      ItemRange faces);
 
 // out = u - beta sum_k delta_k^2 u, delta_k^2 the undivided second difference along axis k (so
 // beta h_k^2 d^2/dx_k^2 on each axis), with the same wall values as laplacian(); y-component on

@@ -20,6 +20,14 @@
 
 namespace capsflow::fluid {
 
+// The per-mode y-systems (k2 - D_yy) of the modes [first, first + count) of g's half spectrum,
+// factorised (the mean mode's a regular dummy); the whole grid's and a slab's (slab_poisson.hpp)
+// are the same numbers mode by mode.
+BatchedTridiagonal neumann_systems(const Grid& g, std::size_t first, std::size_t count);
+// The mean mode's y-line, line[r * stride] for the Ny levels r, from the plane means of r per
+// level (the integration described above).
+void integrate_mean_mode(const Grid& g, const std::vector<double>& mean_rhs, Complex* line, std::size_t stride);
+
 class NeumannPoisson {
  public:
   NeumannPoisson(const Grid& grid, int threads = 1, Planning planning = Planning::measure);
@@ -30,8 +38,6 @@ class NeumannPoisson {
   const Grid& grid() const { return grid_; }
 
  private:
-  void solve_mean_mode();
-
   Grid grid_;
   int threads_;
   std::size_t modes_;

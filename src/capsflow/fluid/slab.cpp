@@ -114,4 +114,21 @@ void gather_whole(const Grid& g, const Slab& s, MPI_Comm comm, Location l, const
   mpi_check(rc, "MPI_Gatherv (slab field)");
 }
 
+void exchange_top_face(const Grid& g, const Slab& s, MPI_Comm comm, RealArray& y_faces) {
+  // Each rank sends its first face down and receives its top face from above.
+  constexpr int kTopFaceTag = 16;
+  const std::size_t plane = g.plane();
+  const bool holds = s.nj > 0;
+  const bool top_is_wall = s.holds_top_wall(g);
+  const int below = holds && s.rank > 0 ? s.rank - 1 : MPI_PROC_NULL;
+  const int above = holds && !top_is_wall ? s.rank + 1 : MPI_PROC_NULL;
+  double* first = holds ? y_faces.data() : nullptr;
+  double* top = holds ? y_faces.data() + static_cast<std::size_t>(s.nj) * plane : nullptr;
+  const int count = static_cast<int>(plane);
+  mpi_check(MPI_Sendrecv(first, below == MPI_PROC_NULL ? 0 : count, MPI_DOUBLE, below, kTopFaceTag, top,
+                         above == MPI_PROC_NULL ? 0 : count, MPI_DOUBLE, above, kTopFaceTag, comm, MPI_STATUS_IGNORE),
+            "MPI_Sendrecv (top y-face)");
+  if (holds && top_is_wall) std::fill(top, top + plane, 0.0);
+}
+
 }  // namespace capsflow::fluid

@@ -65,6 +65,10 @@ void copy_slab_to_whole(const Grid& g, const Slab& s, Location l, const RealArra
 // (u = u0_h(y), v = w = p = 0).
 void set_laminar(const Grid& g, const Slab& s, const BaseFlow& base, FlowField& f);
 
+// The y-face above this rank's top cell (the last level of a y-face slab field) from the next rank,
+// whose first face it is; 0 at the top wall. Collective (MPI_Sendrecv with the neighbours).
+void exchange_top_face(const Grid& g, const Slab& s, MPI_Comm comm, RealArray& y_faces);
+
 // Rank `root` gets in `whole` (resized) the whole field of which the ranks pass their slab parts:
 // each rank's own levels, its cells', and for y-faces the top wall's with the rank whose cells reach
 // it. The other ranks' `whole` is emptied. Collective (MPI_Gatherv).

@@ -1,9 +1,12 @@
 #include "capsflow/fluid/slab_navier_stokes.hpp"
 
 #include <algorithm>
+#include <tuple>
 
+#include "capsflow/core/error.hpp"
 #include "capsflow/fluid/momentum_rhs.hpp"
 #include "capsflow/fluid/navier_stokes.hpp"
+#include "capsflow/fluid/operators.hpp"
 
 namespace capsflow::fluid {
 
@@ -17,7 +20,9 @@ SlabNavierStokes::SlabNavierStokes(const Grid& grid, double re, double dt, MPI_C
       stokes_(grid, implicit_part(re, dt, implicitness), comm, threads, planning),
       flow_(slab_flow(grid, stokes_.slab())),
       adv_(slab_vector(grid, stokes_.slab())),
-      adv_prev_(slab_vector(grid, stokes_.slab())) {
+      adv_prev_(slab_vector(grid, stokes_.slab())),
+      planning_threads_(std::max(1, threads)),
+      comm_(comm) {
   const Location at[3] = {Location::x_face, Location::y_face, Location::z_face};
   for (int d = 0; d < 3; ++d) halo_[d].emplace(grid, stokes_.slab(), comm, at[d], 1, 1);
   set_laminar();
@@ -39,9 +44,54 @@ void SlabNavierStokes::set_time_step(double dt, double implicitness) {
   stokes_.set_coefficients(implicit_part(re_, dt, implicitness));
   dt_ = dt;
   beta_ = implicitness;
+  if (variable_) enable_variable_viscosity(variable_mu0_, variable_options_);
 }
 
-void SlabNavierStokes::step(const StaggeredVector& f) {
+void SlabNavierStokes::enable_variable_viscosity(double mu0, KrylovOptions options) {
+  variable_mu0_ = mu0;
+  variable_options_ = options;
+  variable_.reset();  // (the old solver's memory first)
+  // Planning::estimate as NavierStokes's, so that its plans are the whole grid's.
+  variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, beta_, mu0, options, comm_, planning_threads_,
+                                                        Planning::estimate, base_);
+  scratch_ = slab_vector(grid_, stokes_.slab());
+}
+
+KrylovReport SlabNavierStokes::step(const StaggeredVector& f, const ViscosityField& mu) {
+  if (!variable_)
+    throw UnsupportedError("SlabNavierStokes: call enable_variable_viscosity before a variable-viscosity step");
+  build_rhs(f);
+  const Slab& s = stokes_.slab();
+  if (s.nj > 0) {
+    // The explicit part: (1 - beta) Lap u^n replaced by (1 - beta) Div[mu (Grad u^n + Grad u^n^T)],
+    // on the rows this rank computes, as NavierStokes::step does on every level.
+    const double explicit_part = 1.0 - beta_;
+    const LevelSpan span = LevelSpan::slab(grid_, s, halo_[0]->first());
+    const std::array<const double*, 3> u{ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()};
+    const std::array<double*, 3> out{scratch_.x.data(), scratch_.y.data(), scratch_.z.data()};
+    StaggeredVector& rhs = adv_prev_;  // build_rhs wrote the rhs over N^{n-1}
+    auto update = [&](double sign) {
+      const std::size_t plane = grid_.plane();
+      const std::size_t cells = plane * static_cast<std::size_t>(span.cells.end - span.cells.begin);
+      const std::size_t faces = plane * static_cast<std::size_t>(span.faces.end - span.faces.begin);
+      for (auto [r, l, n] : {std::tuple{&rhs.x, &scratch_.x, cells}, {&rhs.y, &scratch_.y, faces}, {&rhs.z, &scratch_.z, cells}})
+        for (std::size_t q = 0; q < n; ++q) {
+          if (sign < 0) (*r)[q] -= explicit_part * (*l)[q];
+          else (*r)[q] += explicit_part * (*l)[q];
+        }
+    };
+    laplacian_levels(grid_, u, span.first, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), out, span.out_first,
+                     span.cells, span.faces);
+    update(-1.0);
+    viscous_stress_divergence(grid_, mu, u, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), out, span);
+    update(+1.0);
+  }
+  const KrylovReport rep = variable_->solve(mu, adv_prev_, flow_);
+  finish_step();
+  return rep;
+}
+
+void SlabNavierStokes::build_rhs(const StaggeredVector& f) {
   const Slab& s = stokes_.slab();
   const double start = MPI_Wtime();
   halo_[0]->fill(flow_.u.x, ghosted_[0]);
@@ -62,12 +112,21 @@ void SlabNavierStokes::step(const StaggeredVector& f) {
     m.threads = stokes_.threads();
     momentum_rhs(grid_, m);
   }
+}
+
+void SlabNavierStokes::step(const StaggeredVector& f) {
+  const Slab& s = stokes_.slab();
+  build_rhs(f);
   stokes_.solve_perturbation(adv_prev_, flow_.u, flow_.p);  // adv_prev_ holds the rhs now
   for (int l = 0; l < s.nj; ++l) {
     const double y = base_.walls(grid_.y(Location::x_face, s.j0 + l));
     double* u = flow_.u.x.data() + static_cast<std::size_t>(l) * grid_.plane();
     for (std::size_t q = 0; q < grid_.plane(); ++q) u[q] += y;
   }
+  finish_step();
+}
+
+void SlabNavierStokes::finish_step() {
   std::swap(adv_prev_, adv_);  // N^n becomes N^{n-1}; the spent rhs buffer takes the next N
   has_prev_ = true;
   t_ += dt_;

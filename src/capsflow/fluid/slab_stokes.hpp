@@ -37,6 +37,7 @@
 #include "capsflow/fluid/grid.hpp"
 #include "capsflow/fluid/mode_solver.hpp"
 #include "capsflow/fluid/slab.hpp"
+#include "capsflow/fluid/slab_exchange.hpp"
 
 namespace capsflow::fluid {
 
@@ -45,7 +46,6 @@ class SlabStokesSolver {
   // `grid` is the whole grid; this rank's part is slab(). Collective.
   SlabStokesSolver(const Grid& grid, StokesCoefficients c, MPI_Comm comm, int threads = 1,
                    Planning planning = Planning::measure);
-  ~SlabStokesSolver();  // frees the MPI datatypes
   SlabStokesSolver(const SlabStokesSolver&) = delete;
   SlabStokesSolver& operator=(const SlabStokesSolver&) = delete;
 
@@ -74,16 +74,8 @@ class SlabStokesSolver {
 
  private:
   void solve_in_one_region(const StaggeredVector& f, StaggeredVector& u, RealArray& p, const BaseFlow* walls);
-  // One all-to-all: per rank, the count (0 or 1) and the datatype of what goes to it and what
-  // comes from it, each type holding its own displacement (MPI_Aint: beyond int's 2 GB).
-  struct Exchange {
-    std::vector<int> send_count, receive_count, zero;
-    std::vector<MPI_Datatype> send_type, receive_type;
-  };
   void describe_exchanges();
-  MPI_Datatype levels_type(int components, int q) const;
-  MPI_Datatype lines_type(int components, int q) const;
-  void all_to_all(const Exchange& e, const Complex* send, Complex* receive);
+  void all_to_all(const TypedExchange& e, const Complex* send, Complex* receive);
   Complex* line(int component) { return lines_.data() + line_offset_[component]; }
 
   Grid grid_;
@@ -97,7 +89,7 @@ class SlabStokesSolver {
   SpectralArray spectra_;            // this rank's levels' spectra: x, y, z, p, each [level][mode]
   SpectralArray lines_;              // this rank's modes' y-lines: u, v (Ny + 1 levels), w, p, each [level][local mode]
   std::size_t line_offset_[4];
-  Exchange to_modes_, to_levels_;    // 3 components levels -> modes; 4 components back
+  TypedExchange to_modes_, to_levels_;  // 3 components levels -> modes; 4 components back
   double comm_seconds_ = 0.0;
 };
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "capsflow/core/error.hpp"
+#include "capsflow/core/mpi_session.hpp"
 #include "capsflow/fluid/operators.hpp"
 #include "capsflow/fluid/row_loop.hpp"
 
@@ -18,11 +20,29 @@ using detail::periodic_row;
 
 }  // namespace
 
+LevelSpan LevelSpan::slab(const Grid& g, const Slab& s, int first) {
+  const int top = s.nj > 0 && s.holds_top_wall(g) ? 1 : 0;
+  return {first, s.j0, {s.j0, s.j0 + s.nj}, {s.j0, s.j0 + s.nj + top}};
+}
+
+LevelSpan LevelSpan::slab_viscosity(const Slab& s, int first) {
+  return {first, first, {s.j0, s.j0 + s.nj}, {s.j0, s.nj > 0 ? s.j0 + s.nj + 1 : s.j0}};
+}
+
 ViscosityField::ViscosityField(const Grid& g)
     : centre(g.size(Location::centre), 1.0),
       xy(g.size(Location::y_face), 1.0),
       xz(g.size(Location::centre), 1.0),
       yz(g.size(Location::y_face), 1.0) {}
+
+ViscosityField::ViscosityField(const Grid& g, int centre_levels) {
+  const std::size_t c = g.plane() * static_cast<std::size_t>(centre_levels);
+  const std::size_t f = centre_levels > 0 ? c + g.plane() : 0;
+  centre.assign(c, 1.0);
+  xz.assign(c, 1.0);
+  xy.assign(f, 1.0);
+  yz.assign(f, 1.0);
+}
 
 ViscosityField ViscosityField::from_indicator(const Grid& g, const RealArray& ind, double lambda) {
   ViscosityField m(g);
@@ -31,30 +51,37 @@ ViscosityField ViscosityField::from_indicator(const Grid& g, const RealArray& in
 }
 
 void ViscosityField::assign_indicator(const Grid& g, const RealArray& ind, double lambda) {
+  assign_indicator(g, ind, lambda, LevelSpan::whole(g));
+}
+
+void ViscosityField::assign_indicator(const Grid& g, const RealArray& ind, double lambda, const LevelSpan& span) {
   if (!(lambda > 0)) throw ConfigError("viscosity ratio must be positive, got " + std::to_string(lambda));
+  if (ind.size() != centre.size()) throw std::logic_error("ViscosityField::assign_indicator: indicator and mu of other levels");
   ViscosityField& m = *this;
   for (std::size_t q = 0; q < m.centre.size(); ++q) m.centre[q] = 1.0 + (lambda - 1.0) * ind[q];
   const RealArray& c = m.centre;
-  for (int j = 0; j <= g.ny; ++j)
+  auto at = [&g, f = span.first](int j, int i, int k) { return g.index(j - f, i, k); };
+  for (int j = span.faces.begin; j < span.faces.end; ++j)
     for (int i = 0; i < g.nx; ++i)
       for (int k = 0; k < g.nz; ++k) {
-        const std::size_t q = g.index(j, i, k);
         // xy-edge (x-face i, y-face j): centres (i-1, i) x (j-1, j), only those inside the walls.
         // yz-edge (y-face j, z-face k): centres (j-1, j) x (k-1, k).
         double sxy = 0, syz = 0;
         int n = 0;
         for (int jj : {j - 1, j}) {
           if (jj < 0 || jj >= g.ny) continue;
-          sxy += c[g.index(jj, i, k)] + c[g.index(jj, dn(i, g.nx), k)];
-          syz += c[g.index(jj, i, k)] + c[g.index(jj, i, dn(k, g.nz))];
+          sxy += c[at(jj, i, k)] + c[at(jj, dn(i, g.nx), k)];
+          syz += c[at(jj, i, k)] + c[at(jj, i, dn(k, g.nz))];
           n += 2;
         }
-        m.xy[q] = sxy / n;
-        m.yz[q] = syz / n;
-        if (j < g.ny)  // xz-edge (x-face i, z-face k) at centre level j
-          m.xz[q] = 0.25 * (c[q] + c[g.index(j, dn(i, g.nx), k)] + c[g.index(j, i, dn(k, g.nz))] +
-                            c[g.index(j, dn(i, g.nx), dn(k, g.nz))]);
+        m.xy[at(j, i, k)] = sxy / n;
+        m.yz[at(j, i, k)] = syz / n;
       }
+  for (int j = span.cells.begin; j < span.cells.end; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k)  // xz-edge (x-face i, z-face k) at centre level j
+        m.xz[at(j, i, k)] = 0.25 * (c[at(j, i, k)] + c[at(j, dn(i, g.nx), k)] + c[at(j, i, dn(k, g.nz))] +
+                                    c[at(j, dn(i, g.nx), dn(k, g.nz))]);
 }
 
 ViscosityField ViscosityField::from_function(const Grid& g, const std::function<double(double, double, double)>& mu) {
@@ -94,22 +121,31 @@ double preconditioner_viscosity(double mu_min, double mu_max) { return std::sqrt
 
 void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const StaggeredVector& vel, double ub,
                                double ut, StaggeredVector& out) {
+  viscous_stress_divergence(g, mu, {vel.x.data(), vel.y.data(), vel.z.data()}, ub, ut,
+                            {out.x.data(), out.y.data(), out.z.data()}, LevelSpan::whole(g));
+}
+
+void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const std::array<const double*, 3>& vel,
+                               double ub, double ut, const std::array<double*, 3>& out, const LevelSpan& span) {
   // Stresses on the staggered points (tau_xx, tau_yy, tau_zz at centres, tau_xy, tau_xz, tau_yz on
   // edges), differenced back to the faces; du/dy and dw/dy on a wall face through the ghost value,
   // 2 (u_0 - u_wall)/hy. Row pointers and branch-free wall masks so each z-row vectorises.
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const double ihx = 1 / g.hx, ihy = 1 / g.hy, ihz = 1 / g.hz;
-  const double *U = vel.x.data(), *V = vel.y.data(), *W = vel.z.data();
+  const double *U = vel[0], *V = vel[1], *W = vel[2];
   const double *Mc = mu.centre.data(), *Mxy = mu.xy.data(), *Mxz = mu.xz.data(), *Myz = mu.yz.data();
-  auto row = [&](const double* base, int j, int i) { return base + g.index(j, i, 0); };
+  const int first = span.first, out_first = span.out_first;
+  auto row = [&g, first](const double* base, int j, int i) { return base + g.index(j - first, i, 0); };
+  const ItemRange cells = span.cells, faces = span.faces;
+  const int lo = std::min(cells.begin, faces.begin), hi = std::max(cells.end, faces.end);
 #pragma omp parallel for schedule(static) if (worth_threads(g))
-  for (int j = 0; j <= ny; ++j) {
+  for (int j = lo; j < hi; ++j) {
     const bool bot = j == 0, top = j + 1 >= ny;
     const double nb = bot ? 0.0 : 1.0, nt = top ? 0.0 : 1.0;
     for (int i = 0; i < nx; ++i) {
       const int ip = up(i, nx), im = dn(i, nx);
-      const std::size_t o = g.index(j, i, 0);
-      if (j < ny) {
+      const std::size_t o = g.index(j - out_first, i, 0);
+      if (j >= cells.begin && j < cells.end) {
         const double *Uc = row(U, j, i), *Uip = row(U, j, ip), *Uim = row(U, j, im);
         const double *Ujm = bot ? Uc : row(U, j - 1, i), *Ujp = top ? Uc : row(U, j + 1, i);
         const double *Vj = row(V, j, i), *Vjim = row(V, j, im), *Vjp = row(V, j + 1, i), *Vjpim = row(V, j + 1, im);
@@ -117,7 +153,7 @@ void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const St
         const double *Wjm = bot ? Wc : row(W, j - 1, i), *Wjp = top ? Wc : row(W, j + 1, i);
         const double *Mcc = row(Mc, j, i), *Mcim = row(Mc, j, im), *Mxyb = row(Mxy, j, i), *Mxyt = row(Mxy, j + 1, i);
         const double *Mxzc = row(Mxz, j, i), *Mxzip = row(Mxz, j, ip), *Myzb = row(Myz, j, i), *Myzt = row(Myz, j + 1, i);
-        double *ox = out.x.data() + o, *oz = out.z.data() + o;
+        double *ox = out[0] + o, *oz = out[2] + o;
         periodic_row(nz, [=](int k, int km, int kp) __attribute__((always_inline)) {
           const double uc = Uc[k], wc = Wc[k];
           const double txx_c = 2 * Mcc[k] * (Uip[k] - uc) * ihx, txx_m = 2 * Mcim[k] * (uc - Uim[k]) * ihx;
@@ -137,7 +173,8 @@ void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const St
           oz[k] = (txz_ip - txz_k) * ihx + (tyz_t - tyz_b) * ihy + (tzz_c - tzz_m) * ihz;
         });
       }
-      double* oy = out.y.data() + o;
+      if (j < faces.begin || j >= faces.end) continue;
+      double* oy = out[1] + o;
       if (j == 0 || j == ny) {
         for (int k = 0; k < nz; ++k) oy[k] = 0.0;
         continue;
@@ -161,8 +198,34 @@ void viscous_stress_divergence(const Grid& g, const ViscosityField& mu, const St
   }
 }
 
+namespace {
+
+void check_krylov(double mu0, const KrylovOptions& options) {
+  if (!(mu0 > 0)) throw ConfigError("preconditioner viscosity mu0 must be positive");
+  if (options.restart < 1 || options.max_iterations < 1 || !(options.tolerance > 0))
+    throw ConfigError("Krylov options need restart >= 1, max_iterations >= 1, tolerance > 0");
+}
+
+// The whole grid as the one slab of one process.
+Slab whole_slab(const Grid& g) {
+  const std::size_t modes = static_cast<std::size_t>(g.nx) * (g.nz / 2 + 1);
+  return Slab{1, 0, 0, g.ny, 0, modes, g.ny, modes};
+}
+
+// Per-level partial sums of a dot product on rank q: its cell levels (x, z) and its y-faces.
+struct OwnRows {
+  int j0, cells, faces;
+};
+OwnRows own_rows(const Grid& g, const Slab& s, int q) {
+  const ItemRange l = s.levels_of(g, q);
+  const int n = l.end - l.begin;
+  return {l.begin, n, n > 0 && l.end == g.ny ? n + 1 : n};
+}
+
+}  // namespace
+
 VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha, double beta, double mu0,
-                                                 KrylovOptions options, int threads, Planning planning, BaseFlow base)
+                                                 KrylovOptions options, int threads, BaseFlow base, MPI_Comm comm)
     : grid_(grid),
       alpha_(alpha),
       beta_(beta),
@@ -170,19 +233,55 @@ VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha,
       base_(base),
       opt_(options),
       threads_(std::max(1, threads)),
-      s0_(grid, {alpha, beta * mu0}, threads, planning),
-      x_(grid),
-      k_(grid),
-      b0_(grid),
-      dmu_(grid),
-      p_(grid.size(Location::centre)),
-      partials_(3 * grid.ny + 1) {
-  if (!(mu0 > 0)) throw ConfigError("preconditioner viscosity mu0 must be positive");
-  if (options.restart < 1 || options.max_iterations < 1 || !(options.tolerance > 0))
-    throw ConfigError("Krylov options need restart >= 1, max_iterations >= 1, tolerance > 0");
-  v_.reserve(options.restart + 1);
-  for (int i = 0; i <= options.restart; ++i) v_.emplace_back(grid);
-  const std::size_t m = options.restart;
+      comm_(comm) {
+  check_krylov(mu0, options);
+}
+
+VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha, double beta, double mu0,
+                                                 KrylovOptions options, int threads, Planning planning, BaseFlow base)
+    : VariableViscositySolver(grid, alpha, beta, mu0, options, threads, base, MPI_COMM_NULL) {
+  s0_.emplace(grid, StokesCoefficients{alpha, beta * mu0}, threads_, planning);
+  slab_ = whole_slab(grid);
+  span_ = LevelSpan::whole(grid);
+  centre_levels_ = grid.ny;
+  allocate(grid, slab_);
+}
+
+VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha, double beta, double mu0,
+                                                 KrylovOptions options, MPI_Comm comm, int threads, Planning planning,
+                                                 BaseFlow base)
+    : VariableViscositySolver(grid, alpha, beta, mu0, options, threads, base, comm) {
+  slab_s0_.emplace(grid, StokesCoefficients{alpha, beta * mu0}, comm, threads_, planning);
+  slab_ = slab_s0_->slab();
+  const Location at[3] = {Location::x_face, Location::y_face, Location::z_face};
+  for (int d = 0; d < 3; ++d) halo_[d].emplace(grid, slab_, comm, at[d], 1, 1);
+  span_ = LevelSpan::slab(grid, slab_, halo_[0]->first());
+  centre_levels_ = slab_.nj > 0 ? halo_[0]->levels() : 0;
+  allocate(grid, slab_);
+  own_partials_.resize(3 * static_cast<std::size_t>(slab_.nj) + 1);
+  gather_counts_.resize(static_cast<std::size_t>(slab_.ranks));
+  gather_offsets_.resize(static_cast<std::size_t>(slab_.ranks));
+  int offset = 0;
+  for (int q = 0; q < slab_.ranks; ++q) {
+    const OwnRows r = own_rows(grid, slab_, q);
+    gather_counts_[q] = 2 * r.cells + r.faces;
+    gather_offsets_[q] = offset;
+    offset += gather_counts_[q];
+  }
+  gathered_.resize(static_cast<std::size_t>(offset));
+}
+
+void VariableViscositySolver::allocate(const Grid& g, const Slab& s) {
+  auto vector = [&] { return comm_ == MPI_COMM_NULL ? StaggeredVector(g) : slab_vector(g, s); };
+  v_.reserve(opt_.restart + 1);
+  for (int i = 0; i <= opt_.restart; ++i) v_.push_back(vector());
+  x_ = vector();
+  k_ = vector();
+  b0_ = vector();
+  dmu_ = ViscosityField(g, centre_levels_);
+  p_.assign(s.size(g, Location::centre), 0.0);
+  partials_.assign(3 * static_cast<std::size_t>(g.ny) + 1, 0.0);
+  const std::size_t m = opt_.restart;
   h_.assign((m + 1) * m, 0.0);
   cs_.assign(m, 0.0);
   sn_.assign(m, 0.0);
@@ -190,25 +289,66 @@ VariableViscositySolver::VariableViscositySolver(const Grid& grid, double alpha,
   y_.assign(m, 0.0);
 }
 
+double VariableViscositySolver::communication_seconds() const {
+  return slab_s0_ ? slab_s0_->communication_seconds() + halo_seconds_ + gather_seconds_ : 0.0;
+}
+
+void VariableViscositySolver::precondition(const StaggeredVector& f, StaggeredVector& u, RealArray& p) {
+  if (s0_) s0_->solve_perturbation(f, u, p);
+  else slab_s0_->solve_perturbation(f, u, p);
+}
+
+// out = Div[mu (Grad x + Grad x^T)] on this rank's levels, with x's halo from the neighbours.
+void VariableViscositySolver::stress(const ViscosityField& mu, const StaggeredVector& x, double ub, double ut,
+                                     StaggeredVector& out) {
+  if (!slab_s0_) {
+    viscous_stress_divergence(grid_, mu, x, ub, ut, out);
+    return;
+  }
+  const double start = MPI_Wtime();
+  halo_[0]->fill(x.x, ghosted_[0]);
+  halo_[1]->fill(x.y, ghosted_[1]);
+  halo_[2]->fill(x.z, ghosted_[2]);
+  halo_seconds_ += MPI_Wtime() - start;
+  viscous_stress_divergence(grid_, mu, {ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()}, ub, ut,
+                            {out.x.data(), out.y.data(), out.z.data()}, span_);
+}
+
 double VariableViscositySolver::dot(const StaggeredVector& a, const StaggeredVector& b) const {
-  // Per-level partial sums, added in a fixed order: bitwise independent of the thread count.
+  // Per-level partial sums, added in the whole grid's level order: bitwise independent of the
+  // thread count and, on slabs, of the number of ranks.
   const Grid& g = grid_;
-  const int levels = 3 * g.ny + 1;
-  std::vector<double>& part = partials_;
+  const int cells = span_.cells.end - span_.cells.begin, faces = span_.faces.end - span_.faces.begin;
+  const int levels = 2 * cells + faces;
+  std::vector<double>& part = slab_s0_ ? own_partials_ : partials_;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (worth_threads(g))
   for (int l = 0; l < levels; ++l) {
     const RealArray *pa, *pb;
-    int j = l;
-    if (l < g.ny) { pa = &a.x; pb = &b.x; }
-    else if (l < 2 * g.ny + 1) { pa = &a.y; pb = &b.y; j = l - g.ny; }
-    else { pa = &a.z; pb = &b.z; j = l - 2 * g.ny - 1; }
-    const double *x = pa->data() + g.index(j, 0, 0), *y = pb->data() + g.index(j, 0, 0);
+    int r = l;
+    if (l < cells) { pa = &a.x; pb = &b.x; }
+    else if (l < cells + faces) { pa = &a.y; pb = &b.y; r = l - cells; }
+    else { pa = &a.z; pb = &b.z; r = l - cells - faces; }
+    const double *x = pa->data() + static_cast<std::size_t>(r) * g.plane(), *y = pb->data() + static_cast<std::size_t>(r) * g.plane();
     double s = 0;
     for (std::size_t q = 0; q < g.plane(); ++q) s += x[q] * y[q];
     part[l] = s;
   }
+  if (slab_s0_) {  // every rank's partial sums, placed at their levels of the whole grid
+    const double start = MPI_Wtime();
+    mpi_check(MPI_Allgatherv(own_partials_.data(), levels, MPI_DOUBLE, gathered_.data(), gather_counts_.data(),
+                             gather_offsets_.data(), MPI_DOUBLE, comm_),
+              "MPI_Allgatherv (GMRES dot product)");
+    gather_seconds_ += MPI_Wtime() - start;
+    for (int q = 0; q < slab_.ranks; ++q) {
+      const OwnRows r = own_rows(g, slab_, q);
+      const double* from = gathered_.data() + gather_offsets_[q];
+      std::copy(from, from + r.cells, partials_.begin() + r.j0);
+      std::copy(from + r.cells, from + r.cells + r.faces, partials_.begin() + g.ny + r.j0);
+      std::copy(from + r.cells + r.faces, from + 2 * r.cells + r.faces, partials_.begin() + 2 * g.ny + 1 + r.j0);
+    }
+  }
   double s = 0;
-  for (int l = 0; l < levels; ++l) s += part[l];
+  for (double p : partials_) s += p;
   return s;
 }
 
@@ -235,13 +375,13 @@ void VariableViscositySolver::coupling(const StaggeredVector& x) {
   // K x = beta [V_mu(x) - mu0 Lap_h x] = beta V_{mu - mu0}(x) + beta mu0 Grad(Div x): the gradient
   // term is round-off for divergence-free x and is absorbed by the pressure of S0 anyway, so one
   // stencil with mu - mu0 gives the same S0(K x).
-  viscous_stress_divergence(grid_, dmu_, x, 0.0, 0.0, k_);
+  stress(dmu_, x, 0.0, 0.0, k_);
   scale(beta_, k_);
 }
 
 void VariableViscositySolver::apply(const StaggeredVector& x, StaggeredVector& y) {
   coupling(x);
-  s0_.solve_perturbation(k_, y, p_);
+  precondition(k_, y, p_);
   for (auto [px, py] : {std::pair{&x.x, &y.x}, {&x.y, &y.y}, {&x.z, &y.z}}) {  // y = x - S0(K x)
     const std::size_t n = px->size();
     const double* xs = px->data();
@@ -254,11 +394,22 @@ void VariableViscositySolver::apply(const StaggeredVector& x, StaggeredVector& y
 KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const StaggeredVector& f, FlowField& out) {
   const Grid& g = grid_;
   const int m = opt_.restart;
-  // b0 = f + beta V_mu(U): the walls' linear flow U is not a solution when mu varies.
+  if (mu.centre.size() != dmu_.centre.size() || mu.xy.size() != dmu_.xy.size())
+    throw std::logic_error("VariableViscositySolver::solve: mu does not hold the solver's levels");
   for (auto [d, src] : {std::pair{&dmu_.centre, &mu.centre}, {&dmu_.xy, &mu.xy}, {&dmu_.xz, &mu.xz}, {&dmu_.yz, &mu.yz}})
     for (std::size_t q = 0; q < d->size(); ++q) (*d)[q] = (*src)[q] - mu0_;
-  set_walls(g, base_, out);
-  viscous_stress_divergence(g, mu, out.u, base_.u_bottom(g.ly), base_.u_top(g.ly), b0_);
+  // b0 = f + beta V_mu(U): the walls' linear flow U is not a solution when mu varies.
+  if (!slab_s0_) {
+    set_walls(g, base_, out);
+    viscous_stress_divergence(g, mu, out.u, base_.u_bottom(g.ly), base_.u_top(g.ly), b0_);
+  } else {  // U on the halo's levels directly: it is known everywhere
+    for (int d = 0; d < 3; ++d) ghosted_[d].assign(halo_[d]->size(), 0.0);
+    for (int r = 0; r < (slab_.nj > 0 ? halo_[0]->levels() : 0); ++r)
+      std::fill_n(ghosted_[0].begin() + static_cast<std::ptrdiff_t>(r * g.plane()), g.plane(),
+                  base_.walls(g.y(Location::x_face, halo_[0]->first() + r)));
+    viscous_stress_divergence(g, mu, {ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()}, base_.u_bottom(g.ly),
+                              base_.u_top(g.ly), {b0_.x.data(), b0_.y.data(), b0_.z.data()}, span_);
+  }
   scale(beta_, b0_);
   axpy(1.0, f, b0_);
   for (RealArray* a : {&x_.x, &x_.y, &x_.z}) std::fill(a->begin(), a->end(), 0.0);
@@ -269,22 +420,18 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
   for (;;) {
     // Residual of (I - S0 K) x = S0 b0:  S0(b0 + K x) - x.
     if (rep.iterations == 0) {
-      s0_.solve_perturbation(b0_, v_[0], p_);
+      precondition(b0_, v_[0], p_);
     } else {
       coupling(x_);
       axpy(1.0, b0_, k_);
-      s0_.solve_perturbation(k_, v_[0], p_);
+      precondition(k_, v_[0], p_);
       axpy(-1.0, x_, v_[0]);
     }
     const double rnorm = std::sqrt(dot(v_[0], v_[0]));
     if (rep.iterations == 0) bnorm = rnorm;
     rep.residual = bnorm > 0 ? rnorm / bnorm : 0.0;
     if (bnorm == 0 || rnorm <= opt_.tolerance * bnorm) break;
-    if (rep.iterations >= opt_.max_iterations)
-      throw NumericalError("variable-viscosity GMRES did not converge: relative residual " +
-                           std::to_string(rep.residual) + " after " + std::to_string(rep.iterations) +
-                           " iterations (tolerance " + std::to_string(opt_.tolerance) + ", viscosity range [" +
-                           std::to_string(mu.min()) + ", " + std::to_string(mu.max()) + "])");
+    if (rep.iterations >= opt_.max_iterations) throw_not_converged(mu, rep);
     scale(1.0 / rnorm, v_[0]);
     std::fill(g_.begin(), g_.end(), 0.0);
     g_[0] = rnorm;
@@ -323,13 +470,23 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
   // Final consistent pair: u' = S0(b0 + K x), with its pressure.
   coupling(x_);
   axpy(1.0, b0_, k_);
-  s0_.solve_perturbation(k_, out.u, out.p);
-  for (int j = 0; j < g.ny; ++j) {
+  precondition(k_, out.u, out.p);
+  for (int j = span_.cells.begin; j < span_.cells.end; ++j) {
     const double y = base_.walls(g.y(Location::x_face, j));
-    double* u = out.u.x.data() + g.index(j, 0, 0);
+    double* u = out.u.x.data() + g.index(j - span_.out_first, 0, 0);
     for (std::size_t q = 0; q < g.plane(); ++q) u[q] += y;
   }
   return rep;
+}
+
+void VariableViscositySolver::throw_not_converged(const ViscosityField& mu, const KrylovReport& rep) const {
+  double range[2] = {-mu.min(), mu.max()};  // on slabs the whole grid's, so that every rank says the same
+  if (slab_s0_)
+    mpi_check(MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce (viscosity range)");
+  throw NumericalError("variable-viscosity GMRES did not converge: relative residual " + std::to_string(rep.residual) +
+                       " after " + std::to_string(rep.iterations) + " iterations (tolerance " +
+                       std::to_string(opt_.tolerance) + ", viscosity range [" + std::to_string(-range[0]) + ", " +
+                       std::to_string(range[1]) + "])");
 }
 
 }  // namespace capsflow::fluid

@@ -53,7 +53,8 @@ void Simulation::follow_write_field_snapshot() const { (void)write_field_levels(
 io::FieldSnapshot Simulation::write_field_levels(std::string dir, bool from_leader) const {
   if (from_leader) broadcast(slab_->communicator(), dir);
   if (!field_sampler_) field_sampler_.emplace(grid_, base_, cfg_.output.fields);
-  io::FieldSnapshot part = field_sampler_->sample_slab(slab_->slab(), slab_->communicator(), slab_->flow());
+  io::FieldSnapshot part = field_sampler_->sample_slab(slab_->slab(), slab_->communicator(), slab_->flow(),
+                                                          slab_->viscosity_centres());
   io::write_field_file(dir, steps_, t_, part, slab_->communicator());
   return part;
 }

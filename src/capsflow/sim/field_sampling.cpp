@@ -59,7 +59,8 @@ io::FieldSnapshot FieldSampler::sample(const fluid::FlowField& flow, const fluid
 // The slab's levels with one more on each side (none beyond a wall) form a small whole grid whose
 // ends are walls: at a true wall that is the whole grid's own wall treatment, and next to a halo
 // level only that level's values are wrong, which are not kept.
-io::FieldSnapshot FieldSampler::sample_slab(const fluid::Slab& slab, MPI_Comm comm, const fluid::FlowField& part) {
+io::FieldSnapshot FieldSampler::sample_slab(const fluid::Slab& slab, MPI_Comm comm, const fluid::FlowField& part,
+                                            const fluid::RealArray* viscosity_ghosted) {
   using fluid::Location;
   if (!halos_)
     halos_.emplace(Halos{fluid::SlabHalo(grid_, slab, comm, Location::x_face, 1, 1),
@@ -76,6 +77,8 @@ io::FieldSnapshot FieldSampler::sample_slab(const fluid::Slab& slab, MPI_Comm co
   on_every_rank(comm, [&] {  // (every rank, those without levels too: a collective call)
     if (slab.nj > 0 && (halos_->y.first() != halos_->p.first() || halos_->y.levels() != local.ny + 1))
       throw IoError("field snapshot on slabs: the y-face halo does not match the cells'");
+    if (viscosity_ghosted != nullptr && viscosity_ghosted->size() != ghosted_.p.size())
+      throw IoError("field snapshot on slabs: the viscosity does not hold the levels of the pressure's halo");
   });
   if (slab.nj == 0) {  // no levels: nothing to sample, but the collective write still to join
     io::FieldSnapshot s = frame(std::pair<std::size_t, std::size_t>(static_cast<std::size_t>(slab.j0), 0));
@@ -85,10 +88,11 @@ io::FieldSnapshot FieldSampler::sample_slab(const fluid::Slab& slab, MPI_Comm co
   }
   fluid::velocity_at_centres(local, ghosted_.u, velocity_);
   fluid::vorticity_at_centres(local, ghosted_.u, base_, vorticity_);
-  unit_viscosity_.assign(local.size(Location::centre), 1.0);
+  if (viscosity_ghosted == nullptr) unit_viscosity_.assign(local.size(Location::centre), 1.0);
+  const fluid::RealArray& mu = viscosity_ghosted != nullptr ? *viscosity_ghosted : unit_viscosity_;
   const int from = slab.j0 - halos_->p.first();
   io::FieldSnapshot s = frame(std::pair<std::size_t, std::size_t>(static_cast<std::size_t>(slab.j0), static_cast<std::size_t>(slab.nj)));
-  s.scalars = {{"pressure", layout(local, ghosted_.p, from, slab.nj)}, {"viscosity", layout(local, unit_viscosity_, from, slab.nj)}};
+  s.scalars = {{"pressure", layout(local, ghosted_.p, from, slab.nj)}, {"viscosity", layout(local, mu, from, slab.nj)}};
   s.vectors = {{"velocity", layout(local, velocity_, from, slab.nj)}, {"vorticity", layout(local, vorticity_, from, slab.nj)}};
   return s;
 }

@@ -33,8 +33,11 @@ class FieldSampler {
   // The snapshot of the whole flow; `viscosity_centres`: mu at the cell centres (grid order).
   io::FieldSnapshot sample(const fluid::FlowField& flow, const fluid::RealArray& viscosity_centres);
   // This rank's rows of the snapshot of the flow whose slab parts (fluid::slab_flow layout) the
-  // ranks of `comm` pass, at viscosity 1. Collective (the halo's exchange).
-  io::FieldSnapshot sample_slab(const fluid::Slab& slab, MPI_Comm comm, const fluid::FlowField& part);
+  // ranks of `comm` pass; the viscosity mu at the centres of this rank's levels with one halo level
+  // on each side (fluid::SlabHalo of the centres, 1 and 1: sim/slab_coupling.hpp's), or 1 without
+  // one. Collective (the halo's exchange).
+  io::FieldSnapshot sample_slab(const fluid::Slab& slab, MPI_Comm comm, const fluid::FlowField& part,
+                                const fluid::RealArray* viscosity_ghosted = nullptr);
 
  private:
   // Shape, origin and spacing; with `rows` (first, count) a part of the y-rows.

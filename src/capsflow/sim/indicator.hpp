@@ -19,14 +19,27 @@
 // the caller may clip (sim/simulation.cpp does).
 // All buffers are allocated in the constructor; compute() allocates nothing after its first call
 // for a given surface (the jet and point scratch keep their capacity).
+//
+// On MPI slabs (fluid/slab.hpp; issue #16) each rank builds I on its own centre levels: it spreads
+// the normals of every quadrature point onto its own face levels (ib::MarkerTransfer with level
+// windows, the same sums as ib::spread), takes the y-face above its top cell from the next rank for
+// the divergence, and solves with fluid::SlabNeumannPoisson; the wall levels' mean is added on the
+// rank holding the bottom level, in the whole grid's order, and broadcast. So I is the whole grid's
+// bit for bit under the conditions of fluid/slab_stokes.hpp. Every call is then collective.
+#include <mpi.h>
+
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "capsflow/core/vec3.hpp"
 #include "capsflow/fluid/grid.hpp"
 #include "capsflow/fluid/poisson.hpp"
+#include "capsflow/fluid/slab.hpp"
+#include "capsflow/fluid/slab_poisson.hpp"
 #include "capsflow/ib/kernels.hpp"
 #include "capsflow/ib/lattice.hpp"
+#include "capsflow/ib/marker_transfer.hpp"
 #include "capsflow/subdivision/stencils.hpp"
 
 namespace capsflow::sim {
@@ -36,6 +49,8 @@ class IndicatorBuilder {
   // `kernel`: the coupling's delta function ([ib] kernel), with which the normals are spread.
   IndicatorBuilder(const fluid::Grid& grid, int threads = 1, fluid::Planning planning = fluid::Planning::estimate,
                    ib::Kernel kernel = ib::Kernel::peskin4);
+  // On the slabs of `comm`: I on this rank's centre levels (fluid::Slab::of(grid, comm)). Collective.
+  IndicatorBuilder(const fluid::Grid& grid, MPI_Comm comm, int threads, fluid::Planning planning, ib::Kernel kernel);
 
   // I (a centre field, sized by the caller) of the limit surface with control points x.
   // `what` names the markers in the error thrown when a kernel would reach into a wall.
@@ -47,10 +62,20 @@ class IndicatorBuilder {
                fluid::RealArray& I, const std::string& what = "capsule quadrature point");
 
  private:
+  void compute_on_slabs(const subdivision::SurfaceStencils& stencils, const std::vector<subdivision::SurfaceJet>& jets,
+                        fluid::RealArray& I, const std::string& what);
+  double wall_mean_on_slabs(const fluid::RealArray& I);
+
   fluid::Grid grid_;
   ib::Kernel kernel_;
   ib::Lattice lattice_[3];
-  fluid::NeumannPoisson poisson_;
+  std::optional<fluid::NeumannPoisson> poisson_;          // whole grid
+  std::optional<fluid::SlabNeumannPoisson> slab_poisson_;  // or slabs
+  std::optional<ib::MarkerTransfer> transfer_;            // slabs: the spreading onto this rank's levels
+  fluid::Slab slab_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  std::vector<Vec3> normals_;     // slabs: n dA per quadrature point
+  fluid::RealArray top_level_;    // slabs: the top cell level, on the rank holding the bottom one
   fluid::StaggeredVector g_;  // area-weighted normals spread to the faces [1/a]
   fluid::RealArray div_;      // -Div_h G at the centres [1/a^2]
   std::vector<subdivision::SurfaceJet> jets_;

@@ -161,7 +161,11 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
     if (cfg.flow.Re > 0) flow_rate_control_.emplace(grid_, cfg.flow.Re / dt_, viscous_implicitness(cfg, dt_));
     else flow_rate_control_.emplace(grid_, 0.0, 1.0);
   }
-  if (variable) {
+  if (variable && slab_) {  // on this rank's centre levels (sim/indicator.hpp)
+    indicator_ = std::make_unique<IndicatorBuilder>(grid_, slab_->communicator(), threads, planning, cfg.ib.kernel);
+    indicator_field_.assign(slab_->slab().size(grid_, fluid::Location::centre), 0.0);
+    viscosity_excess_.assign(indicator_field_.size(), 0.0);
+  } else if (variable) {
     indicator_ = std::make_unique<IndicatorBuilder>(grid_, threads, planning, cfg.ib.kernel);
     indicator_field_.assign(grid_.size(fluid::Location::centre), 0.0);
     viscosity_excess_.assign(grid_.size(fluid::Location::centre), 0.0);
@@ -293,17 +297,20 @@ void Simulation::build_viscosity() {
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     const Capsule& cap = capsules_[c];
     if (cap.viscosity_ratio == 1.0) continue;
-    // The forces of this step were computed at cap.x: reuse their surface jets.
-    indicator_->compute(*cap.stencils, cap.forces->jets(), indicator_field_, quadrature_names_[c]);
+    // The forces of this step were computed at cap.x: reuse their surface jets. On slabs only the
+    // capsule's owner computed them; every rank evaluates the same jets (the same bits) itself.
+    if (slab_) indicator_->compute(*cap.stencils, cap.x, indicator_field_, quadrature_names_[c]);
+    else indicator_->compute(*cap.stencils, cap.forces->jets(), indicator_field_, quadrature_names_[c]);
     const double excess = cap.viscosity_ratio - 1.0;
     for (std::size_t q = 0; q < indicator_field_.size(); ++q)
       viscosity_excess_[q] += excess * std::clamp(indicator_field_[q], 0.0, 1.0);
   }
-  mu_.assign_indicator(grid_, viscosity_excess_, 2.0);  // 1 + (2 - 1) * excess
+  if (slab_) slab_->set_viscosity(viscosity_excess_);       // its levels and their halo
+  else mu_.assign_indicator(grid_, viscosity_excess_, 2.0);  // 1 + (2 - 1) * excess
 }
 
 void Simulation::solve_fluid() {
-  if (slab_) {
+  if (slab_ && !indicator_) {
     slab_->solve(base_);
     if (flow_rate_control_) base_.drive += slab_->hold_flow_rate(*flow_rate_control_, held_flow_rate_);
     return;
@@ -317,7 +324,9 @@ void Simulation::solve_fluid() {
     return;
   }
   build_viscosity();
-  const fluid::KrylovReport r = ns_ ? ns_->step(f_, mu_) : variable_stokes_->solve(mu_, f_, stokes_flow_);
+  const fluid::KrylovReport r = slab_ ? slab_->solve_variable()
+                                : ns_ ? ns_->step(f_, mu_)
+                                      : variable_stokes_->solve(mu_, f_, stokes_flow_);
   krylov_last_ = r.iterations;
   krylov_max_ = std::max(krylov_max_, r.iterations);
   krylov_total_ += r.iterations;

@@ -192,8 +192,7 @@ class Simulation {
   fluid::FluidDiagnostics fluid_diagnostics() const;
   std::vector<CapsuleRow> capsule_rows() const;
   // On MPI slabs: writes the fluid snapshot of this step, RUN/fields/step_<step>.h5, every rank its
-  // own levels of one shared file (sim/field_sampling.hpp; the viscosity is 1: slabs run lambda = 1
-  // only), and returns this rank's part (its shape and names for the XDMF series). Collective.
+  // own levels of one shared file (sim/field_sampling.hpp, the viscosity mu included), and returns this rank's part (its shape and names for the XDMF series). Collective.
   io::FieldSnapshot write_field_snapshot(const std::filesystem::path& run_dir) const;
   void follow_write_field_snapshot() const;  // the followers' side of it in a led run
   // Volume of each capsule's limit surface at t = 0 [a^3].
@@ -205,7 +204,8 @@ class Simulation {
   int last_krylov_iterations() const { return krylov_last_; }
   int max_krylov_iterations() const { return krylov_max_; }
   double mean_krylov_iterations() const { return steps_ > 0 ? static_cast<double>(krylov_total_) / steps_ : 0.0; }
-  // The viscosity of the last step (mu = 1 everywhere before the first, or at lambda = 1).
+  // The viscosity of the last step (mu = 1 everywhere before the first, or at lambda = 1); whole-grid
+  // runs only (on slabs it is empty: slab()->viscosity_centres() holds this rank's levels).
   const fluid::ViscosityField& viscosity() const { return mu_; }
   const Repulsion& repulsion() const { return repulsion_; }
   const Separation& separation() const { return separation_; }

@@ -16,21 +16,23 @@
 namespace capsflow::sim {
 namespace {
 
-// What the slab path does not do yet, named by its key; before any allocation.
+// The split of the grid over the ranks, checked before any allocation.
 MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
   const int ranks = mpi_size(comm);
-  auto refuse = [&](const std::string& what) {
-    throw UnsupportedError(what + " is not yet supported on MPI slabs (" + std::to_string(ranks) +
-                           " rank(s)); run it on one rank without mpirun");
-  };
-  for (std::size_t c = 0; c < cfg.capsules.size(); ++c)
-    if (cfg.capsules[c].viscosity_ratio != 1.0)
-      refuse("capsule[" + std::to_string(c) + "].viscosity_ratio = " + std::to_string(cfg.capsules[c].viscosity_ratio));
-  // The split itself (fluid::Slab::of checks it again), here so that a driver learns it first.
+  // (fluid::Slab::of checks it again; here so that a driver learns it first.)
   const auto& n = cfg.grid.cells;
   fluid::Slab::check_split(static_cast<int>(n[1]), static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[2] / 2 + 1),
                            ranks);
   return comm;
+}
+
+// The range of the capsules' viscosity ratios and 1, and whether it is more than 1.
+bool has_viscosity_contrast(const config::Config& cfg, double& mu_min, double& mu_max) {
+  for (const auto& c : cfg.capsules) {
+    mu_min = std::min(mu_min, c.viscosity_ratio);
+    mu_max = std::max(mu_max, c.viscosity_ratio);
+  }
+  return mu_min != 1.0 || mu_max != 1.0;
 }
 
 }  // namespace
@@ -45,15 +47,29 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
       full_(cfg.ib.velocity_correction == config::VelocityCorrectionChoice::full),
       kernel_(ib::kernel_spec(cfg.ib.kernel)),
       second_moment_(kernel_.second_moment) {
+  double mu_min = 1, mu_max = 1;
+  const bool contrast = has_viscosity_contrast(cfg, mu_min, mu_max);
+  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart};
+  const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
   if (cfg.flow.Re > 0) {
     ns_ = std::make_unique<fluid::SlabNavierStokes>(grid, cfg.flow.Re, dt, comm, threads, planning, implicitness, base);
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
+    if (contrast) ns_->enable_variable_viscosity(mu0, krylov);
+  } else if (contrast) {
+    variable_ = std::make_unique<fluid::VariableViscositySolver>(grid, 0.0, 1.0, mu0, krylov, comm, threads, planning, base);
+    flow_ = fluid::slab_flow(grid, variable_->slab());
+    fluid::set_laminar(grid, variable_->slab(), base, flow_);
   } else {
     stokes_.emplace(grid, fluid::StokesCoefficients{0.0, 1.0}, comm, threads, planning);
     flow_ = fluid::slab_flow(grid, stokes_->slab());
     fluid::set_laminar(grid, stokes_->slab(), base, flow_);  // the flow before the first solve
   }
   const fluid::Slab& s = slab();
+  if (contrast) {  // mu in the layout the GMRES reads: this rank's levels and a halo level each side
+    const fluid::VariableViscositySolver& v = ns_ ? *ns_->variable() : *variable_;
+    mu_ = fluid::ViscosityField(grid, v.centre_levels());
+    excess_halo_.emplace(grid, s, comm, fluid::Location::centre, 1, 1);
+  }
   if (cfg.flow.drive == config::DriveChoice::flow_rate) flow_rate_.emplace(grid, s, comm);
   force_ = fluid::slab_vector(grid, s);
   if (full_) tangential_field_ = fluid::slab_vector(grid, s);
@@ -162,7 +178,8 @@ void SlabCoupling::share_fields(const io::Checkpoint* whole, io::Checkpoint& lig
 
 void SlabCoupling::refresh_top_face() {
   if (ns_) ns_->stokes().exchange_top_face(ns_->flow().u);
-  else stokes_->exchange_top_face(flow_.u);
+  else if (stokes_) stokes_->exchange_top_face(flow_.u);
+  else fluid::exchange_top_face(grid_, slab(), comm_, flow_.u.y);
 }
 
 void SlabCoupling::spread_tangential(const ib::MarkerTransfer& transfer, const std::vector<std::vector<Vec3>>& normals,
@@ -192,8 +209,24 @@ void SlabCoupling::add_kink_terms(const std::vector<std::vector<Vec3>>& normals,
 }
 
 void SlabCoupling::solve(const fluid::BaseFlow& base) {
+  if (variable_viscosity()) throw std::logic_error("SlabCoupling::solve with a viscosity contrast: solve_variable");
   if (ns_) ns_->step(force_);
   else stokes_->solve(force_, flow_, base);
+}
+
+// mu = 1 + excess (sim/simulation.cpp), averaged to the edges as on the whole grid: the excess of
+// the level below and above this rank's come from their ranks.
+void SlabCoupling::set_viscosity(const fluid::RealArray& excess) {
+  const double start = MPI_Wtime();
+  excess_halo_->fill(excess, excess_ghosted_);
+  viscosity_seconds_ += MPI_Wtime() - start;
+  const fluid::Slab& s = slab();
+  if (s.nj == 0) return;
+  mu_.assign_indicator(grid_, excess_ghosted_, 2.0, fluid::LevelSpan::slab_viscosity(s, excess_halo_->first()));
+}
+
+fluid::KrylovReport SlabCoupling::solve_variable() {
+  return ns_ ? ns_->step(force_, mu_) : variable_->solve(mu_, force_, flow_);
 }
 
 double SlabCoupling::hold_flow_rate(const fluid::FlowRateControl& control, double target) {

@@ -20,8 +20,10 @@
 // The fluid is Stokes (flow.Re = 0, fluid::SlabStokesSolver) or Navier-Stokes (fluid::SlabNavierStokes).
 // Every velocity correction: smoothing (the sharpened field on the halo's levels) and full (the
 // tangential forces spread, their halo, g_I interpolated by the owners and reduced).
-// Not on slabs yet (UnsupportedError naming the key, before anything is allocated): a viscosity
-// contrast (viscosity_ratio != 1). Memory: the control points and the marker weights are on every rank.
+// A viscosity contrast (viscosity_ratio != 1), in Stokes and Navier-Stokes flow: mu on this rank's
+// levels with one halo level on each side, from the capsules' indicators (sim/indicator.hpp on
+// slabs), and the variable-viscosity GMRES on slabs (fluid/viscosity.hpp), the whole grid's
+// iterations bit for bit. Memory: the control points and the marker weights are on every rank.
 #include <mpi.h>
 
 #include <array>
@@ -40,6 +42,7 @@
 #include "capsflow/fluid/slab_halo.hpp"
 #include "capsflow/fluid/slab_navier_stokes.hpp"
 #include "capsflow/fluid/slab_stokes.hpp"
+#include "capsflow/fluid/viscosity.hpp"
 #include "capsflow/ib/kernels.hpp"
 #include "capsflow/ib/marker_transfer.hpp"
 #include "capsflow/sim/marker_velocity.hpp"
@@ -49,17 +52,16 @@ namespace capsflow::sim {
 
 class SlabCoupling {
  public:
-  // UnsupportedError naming the key of what slabs do not do yet (for a driver that checks before it
+  // ConfigError for a grid that cannot be split over the ranks (for a driver that checks before it
   // creates anything; the constructor checks the same).
   static void check_supported(const config::Config& cfg, MPI_Comm comm);
 
-  // Throws UnsupportedError for what is not on slabs yet (above), ConfigError for a grid that
-  // cannot be split. Collective.
+  // Throws ConfigError for a grid that cannot be split. Collective.
   // `dt`, `implicitness`: of the Navier-Stokes steps (flow.Re > 0; unused in Stokes flow).
   SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, const fluid::BaseFlow& base, MPI_Comm comm,
                int threads, fluid::Planning planning, double dt, double implicitness);
 
-  const fluid::Slab& slab() const { return ns_ ? ns_->slab() : stokes_->slab(); }
+  const fluid::Slab& slab() const { return ns_ ? ns_->slab() : variable_ ? variable_->slab() : stokes_->slab(); }
   MPI_Comm communicator() const { return comm_; }
   // This rank's slab of the flow of the last solve (the laminar flow, or rest, before the first).
   const fluid::FlowField& flow() const { return ns_ ? ns_->flow() : flow_; }
@@ -73,6 +75,15 @@ class SlabCoupling {
               const std::vector<std::string>& names, const std::vector<const std::vector<Vec3>*>& forces,
               const std::array<double, 3>& drive);
   void solve(const fluid::BaseFlow& base);
+  // A viscosity contrast (some viscosity_ratio != 1; Stokes or Navier-Stokes flow): whether this run has one, mu from
+  // sum_c (lambda_c - 1) I_c on this rank's centre levels (its halo levels from the neighbours;
+  // collective), and the solve with it (collective), which returns the GMRES report.
+  bool variable_viscosity() const { return excess_halo_.has_value(); }
+  void set_viscosity(const fluid::RealArray& excess);
+  fluid::KrylovReport solve_variable();
+  // mu at the centres of this rank's levels and one halo level on each side (the layout of
+  // FieldSampler::sample_slab), or nullptr without a viscosity contrast.
+  const fluid::RealArray* viscosity_centres() const { return variable_viscosity() ? &mu_.centre : nullptr; }
   // flow.drive = "flow_rate": after solve(), the pressure-gradient change dG that brings the flow
   // rate back to `target`, added to this rank's levels as fluid::FlowRateControl::correct does on the
   // whole grid (bitwise the same: the flow rate is fluid::SlabFlowRate's). Returns dG. Collective.
@@ -108,7 +119,9 @@ class SlabCoupling {
   // Seconds this rank spent in the fluid's all-to-alls and halo faces, and in the transfer's halos
   // and reduction (waiting for the others included).
   double communication_seconds() const {
-    return (ns_ ? ns_->communication_seconds() : stokes_->communication_seconds()) + transfer_seconds_;
+    return (ns_ ? ns_->communication_seconds() : variable_ ? variable_->communication_seconds()
+                                                           : stokes_->communication_seconds()) +
+           transfer_seconds_ + viscosity_seconds_;
   }
 
  private:
@@ -123,6 +136,11 @@ class SlabCoupling {
   MPI_Comm comm_;
   std::optional<fluid::SlabStokesSolver> stokes_;  // Stokes flow
   std::unique_ptr<fluid::SlabNavierStokes> ns_;    // or Navier-Stokes
+  std::unique_ptr<fluid::VariableViscositySolver> variable_;  // or Stokes flow with a viscosity contrast
+  fluid::ViscosityField mu_;                       // with a contrast: this rank's levels and a halo level each side
+  std::optional<fluid::SlabHalo> excess_halo_;     // of sum_c (lambda_c - 1) I_c at the centres, 1 and 1
+  fluid::RealArray excess_ghosted_;
+  double viscosity_seconds_ = 0;
   fluid::StaggeredVector force_;
   ib::SpreadRecord spread_record_;  // what force_ holds since the last spread (only spreading writes it)
   fluid::FlowField flow_;                          // Stokes flow's
