@@ -85,8 +85,10 @@ void expect_poisson_as_whole(int nx, int ny, int nz, int threads) {
   EXPECT_LE(difference(g, part, phi, s.j0), allowed(g));
 }
 
-void expect_gmres_as_whole(int nx, int ny, int nz, double lambda, int threads, double alpha = 0.0, double beta = 1.0) {
-  SCOPED_TRACE(name(nx, ny, nz) + ", lambda " + std::to_string(lambda) + ", alpha " + std::to_string(alpha));
+void expect_gmres_as_whole(int nx, int ny, int nz, double lambda, int threads, double alpha = 0.0, double beta = 1.0,
+                           bool guess = false) {
+  SCOPED_TRACE(name(nx, ny, nz) + ", lambda " + std::to_string(lambda) + ", alpha " + std::to_string(alpha) +
+               (guess ? ", from the last solution" : ""));
   const Grid g(nx, ny, nz, 4.0, 3.0, 2.0);
   const RealArray I = blob(g);
   const ViscosityField mu = ViscosityField::from_indicator(g, I, lambda);
@@ -94,11 +96,16 @@ void expect_gmres_as_whole(int nx, int ny, int nz, double lambda, int threads, d
   f.x = random_field(f.x.size(), 1);
   f.y = random_field(f.y.size(), 2);
   f.z = random_field(f.z.size(), 3);
-  const KrylovOptions opt{1e-11, 200, 8};  // restarts every 8 iterations
+  const KrylovOptions cold{1e-11, 200, 8};  // restarts every 8 iterations
+  const KrylovOptions opt{1e-11, 200, 8, guess};
   const BaseFlow base = BaseFlow::shear();
   const double mu0 = preconditioner_viscosity(std::min(1.0, lambda), std::max(1.0, lambda));
   VariableViscositySolver whole(g, alpha, beta, mu0, opt, 1, Planning::estimate, base);
   FlowField w(g);
+  StaggeredVector f_before = f;  // a guess: the solution for a force 2 % larger
+  for (auto* a : {&f_before.x, &f_before.y, &f_before.z})
+    for (double& v : *a) v *= 1.02;
+  if (guess) VariableViscositySolver(g, alpha, beta, mu0, cold, 1, Planning::estimate, base).solve(mu, f_before, w);
   const KrylovReport rw = whole.solve(mu, f, w);
 
   VariableViscositySolver slabs(g, alpha, beta, mu0, opt, MPI_COMM_WORLD, threads, Planning::estimate, base);
@@ -122,9 +129,19 @@ void expect_gmres_as_whole(int nx, int ny, int nz, double lambda, int threads, d
   copy_slab_from_whole(g, s, Location::y_face, f.y, part_f.y);
   copy_slab_from_whole(g, s, Location::z_face, f.z, part_f.z);
   FlowField part = slab_flow(g, s);
+  if (guess) {
+    StaggeredVector part_before = slab_vector(g, s);
+    copy_slab_from_whole(g, s, Location::x_face, f_before.x, part_before.x);
+    copy_slab_from_whole(g, s, Location::y_face, f_before.y, part_before.y);
+    copy_slab_from_whole(g, s, Location::z_face, f_before.z, part_before.z);
+    VariableViscositySolver(g, alpha, beta, mu0, cold, MPI_COMM_WORLD, threads, Planning::estimate, base)
+        .solve(part_mu, part_before, part);
+  }
   const KrylovReport rs = slabs.solve(part_mu, part_f, part);
   EXPECT_EQ(rs.iterations, rw.iterations);
-  EXPECT_GT(rw.iterations, opt.restart);  // the restarts were exercised
+  if (!guess) {
+    EXPECT_GT(rw.iterations, opt.restart);  // the restarts were exercised
+  }
   if (allowed(g) == 0.0) {
     EXPECT_EQ(rs.residual, rw.residual);
   }
@@ -149,4 +166,6 @@ TEST(SlabVariableViscosity, GmresMatchesTheWholeGridsIterationsAndSolution) {
   expect_gmres_as_whole(8, 6, 8, 3.0, 1);   // a rank without levels
   expect_gmres_as_whole(10, 7, 9, 2.0, 1);  // odd planes: round-off
   expect_gmres_as_whole(16, 12, 8, 4.0, 1, 30.0, 0.5);  // a Navier-Stokes step's coefficients
+  expect_gmres_as_whole(16, 12, 8, 5.0, 2, 0.0, 1.0, true);  // from the last solution (solver.krylov_guess)
+  expect_gmres_as_whole(8, 6, 8, 3.0, 1, 30.0, 0.5, true);
 }

@@ -179,3 +179,43 @@ TEST(VariableViscositySolver, ThrowsWhenGmresDoesNotConverge) {
   FlowField out(g);
   EXPECT_THROW(vs.solve(mu, variable_force(ms, sv, g), out), NumericalError);
 }
+
+// options.guess_from_flow: GMRES starts from the perturbation of the flow `out` holds. From the
+// solution of a nearby problem (the force 1 % different) it needs fewer iterations and reaches the
+// same solution to the tolerance; from the exact solution none; and when the solution is 0 (walls
+// at rest, no force) a guess of garbage gives 0. Catches: the guess ignored, the walls' U not
+// taken off (the first iterate off by U), the tolerance taken relative to the guess's residual
+// (more iterations, or a looser solution), a nonzero guess returned for a zero solution.
+TEST(VariableViscositySolver, AGuessFromTheLastSolutionConvergesSoonerToTheSameSolution) {
+  const test::Manufactured ms{3.0, 2.0, 2.0, 0.0};
+  const Grid g(12, 16, 10, ms.lx, ms.ly, ms.lz);
+  const SmoothViscosity sv{ms.lx, ms.ly, ms.lz, 5.0};
+  const auto mu = ViscosityField::from_function(g, [&](double x, double y, double z) { return sv.mu(x, y, z); });
+  const double mu0 = preconditioner_viscosity(mu.min(), mu.max());
+  const StaggeredVector f = variable_force(ms, sv, g);
+  StaggeredVector f2 = f;
+  for (auto* a : {&f2.x, &f2.y, &f2.z})
+    for (double& v : *a) v *= 1.01;
+  VariableViscositySolver cold(g, 0.0, 1.0, mu0, {1e-10, 200, 30}, 1, Planning::estimate);
+  VariableViscositySolver warm(g, 0.0, 1.0, mu0, {1e-10, 200, 30, true}, 1, Planning::estimate);
+  FlowField a(g), b(g);
+  cold.solve(mu, f, a);
+  b = a;  // the last step's solution
+  const KrylovReport from_zero = cold.solve(mu, f2, a);
+  const KrylovReport from_last = warm.solve(mu, f2, b);
+  EXPECT_LT(from_last.iterations, from_zero.iterations);
+  EXPECT_LE(from_last.residual, 1e-10);
+  EXPECT_LT(test::velocity_error(b.u, a.u), 1e-8);
+  // Started from the solution itself: converged before the first iteration.
+  EXPECT_EQ(warm.solve(mu, f2, b).iterations, 0);
+  // No force and walls at rest: the solution is 0 whatever the flow held.
+  VariableViscositySolver at_rest(g, 0.0, 1.0, mu0, {1e-10, 200, 30, true}, 1, Planning::estimate, BaseFlow::poiseuille(g.ly));
+  FlowField garbage(g);
+  for (double& v : garbage.u.x) v = 3.0;
+  StaggeredVector none(g);
+  const BaseFlow still = BaseFlow::poiseuille(g.ly);
+  at_rest.solve(mu, none, garbage);
+  double largest = 0;
+  for (double v : garbage.u.x) largest = std::max(largest, std::abs(v - still.walls(0.0)));
+  EXPECT_EQ(largest, 0.0);
+}

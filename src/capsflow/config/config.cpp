@@ -116,6 +116,7 @@ Config read_all(const ResolvedConfig& r, std::set<std::string>* seen) {
   cfg.solver.krylov_tolerance = rd.get<double>("solver", "krylov_tolerance");
   cfg.solver.krylov_max_iterations = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_max_iterations"));
   cfg.solver.krylov_restart = static_cast<int>(rd.get<std::int64_t>("solver", "krylov_restart"));
+  cfg.solver.krylov_guess = parse_enum(rd.get<std::string>("solver", "krylov_guess"), krylov_guess_names);
   cfg.time.t_end = rd.get<double>("time", "t_end");
   if (auto dt = rd.raw("time", "dt"); std::holds_alternative<double>(dt)) cfg.time.dt = std::get<double>(dt);
   cfg.time.max_volume_change = rd.get<double>("time", "max_volume_change");
@@ -299,6 +300,7 @@ std::map<std::string, std::vector<std::string>> enum_choices() {
           {"time.on_instability", enum_names(instability_action_names)},
           {"solver.fft_planning", enum_names(fft_planning_names)},
           {"solver.viscous_scheme", enum_names(viscous_scheme_names)},
+          {"solver.krylov_guess", enum_names(krylov_guess_names)},
           {"ib.velocity_correction", enum_names(velocity_correction_names)},
           {"output.fields", enum_names(field_region_names)}};
 }

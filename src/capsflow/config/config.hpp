@@ -104,12 +104,18 @@ inline constexpr std::array<EnumName<ViscousSchemeChoice>, 3> viscous_scheme_nam
      {"crank_nicolson", ViscousSchemeChoice::crank_nicolson},
      {"backward_euler", ViscousSchemeChoice::backward_euler}}};
 
+// The first GMRES iterate of each variable-viscosity solve: the last step's solution, or zero.
+enum class KrylovGuess { previous, zero };
+inline constexpr std::array<EnumName<KrylovGuess>, 2> krylov_guess_names{
+    {{"previous", KrylovGuess::previous}, {"zero", KrylovGuess::zero}}};
+
 struct SolverConfig {
   FftPlanning fft_planning;
   ViscousSchemeChoice viscous_scheme = ViscousSchemeChoice::automatic;  // Navier-Stokes (Re > 0) only
   double krylov_tolerance = 1e-8;   // GMRES relative preconditioned residual (viscosity_ratio != 1)
   int krylov_max_iterations = 200;  // GMRES iterations per solve
   int krylov_restart = 20;          // GMRES restart length
+  KrylovGuess krylov_guess = KrylovGuess::previous;  // GMRES's first iterate
 };
 
 enum class InstabilityAction { stop, substep };

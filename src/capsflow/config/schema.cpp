@@ -109,7 +109,13 @@ std::vector<SectionSpec> make_schema() {
                 {"krylov_max_iterations", Kind::integer, "", "Most GMRES iterations (each one constant-viscosity solve) per variable-viscosity solve.",
                  Value{std::int64_t{200}}, Range{1.0, std::nullopt, false, false}, {}, std::nullopt, false, "", ""},
                 {"krylov_restart", Kind::integer, "", "GMRES restart length: Krylov vectors kept (memory: restart + 4 velocity fields).",
-                 Value{std::int64_t{20}}, Range{1.0, std::nullopt, false, false}, {}, std::nullopt, false, "", ""}}});
+                 Value{std::int64_t{20}}, Range{1.0, std::nullopt, false, false}, {}, std::nullopt, false, "", ""},
+                {"krylov_guess", Kind::choice, "",
+                 "First GMRES iterate of each variable-viscosity solve: previous (the last step's solution, fewer "
+                 "iterations) or zero.",
+                 Value{std::string("previous")}, {}, {"previous", "zero"}, std::nullopt, false, "",
+                 "Both reach the same tolerance relative to the same norm; their results differ within it. zero gives "
+                 "the bits of runs made before 2026-12-25. Unused when every capsule has viscosity_ratio = 1."}}});
 
   std::vector<std::string> kernels;
   for (const auto& k : ib::kernel_table) kernels.emplace_back(k.name);

@@ -314,24 +314,41 @@ void VariableViscositySolver::stress(const ViscosityField& mu, const StaggeredVe
                             {out.x.data(), out.y.data(), out.z.data()}, span_);
 }
 
-double VariableViscositySolver::dot(const StaggeredVector& a, const StaggeredVector& b) const {
-  // Per-level partial sums, added in the whole grid's level order: bitwise independent of the
-  // thread count and, on slabs, of the number of ranks.
+// The sum of x[q] y[q] over one level in a fixed order that vectorises: 16 interleaved partial
+// sums (element q in lane q mod 16), then the lanes added pairwise. A single running sum is a
+// chain of dependent additions (4 cycles each here): at 64^3 a dot product took 1 ms, and GMRES
+// makes about 10 per iteration (20 % of a step at lambda = 5; docs/performance.md).
+inline double level_dot(const double* x, const double* y, std::size_t n) {
+  constexpr std::size_t kLanes = 16;
+  double lane[kLanes] = {};
+  std::size_t q = 0;
+  for (; q + kLanes <= n; q += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) lane[l] += x[q + l] * y[q + l];
+  for (; q < n; ++q) lane[q % kLanes] += x[q] * y[q];
+  for (std::size_t w = kLanes / 2; w >= 1; w /= 2)
+    for (std::size_t l = 0; l < w; ++l) lane[l] += lane[l + w];
+  return lane[0];
+}
+
+// Per-level partial sums part[l] = level(l, row pointers of a and b) over this rank's levels (x
+// cells, y faces, z cells), added in the whole grid's level order: bitwise independent of the
+// thread count and, on slabs, of the number of ranks.
+template <class Vector, class Level>
+double VariableViscositySolver::level_sums(Vector& a, const StaggeredVector& b, Level&& level) const {
   const Grid& g = grid_;
   const int cells = span_.cells.end - span_.cells.begin, faces = span_.faces.end - span_.faces.begin;
   const int levels = 2 * cells + faces;
   std::vector<double>& part = slab_s0_ ? own_partials_ : partials_;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (worth_threads(g))
   for (int l = 0; l < levels; ++l) {
-    const RealArray *pa, *pb;
+    decltype(&a.x) pa;  // (a's rows writable when a is: axpy_dot updates them)
+    const RealArray* pb;
     int r = l;
     if (l < cells) { pa = &a.x; pb = &b.x; }
     else if (l < cells + faces) { pa = &a.y; pb = &b.y; r = l - cells; }
     else { pa = &a.z; pb = &b.z; r = l - cells - faces; }
-    const double *x = pa->data() + static_cast<std::size_t>(r) * g.plane(), *y = pb->data() + static_cast<std::size_t>(r) * g.plane();
-    double s = 0;
-    for (std::size_t q = 0; q < g.plane(); ++q) s += x[q] * y[q];
-    part[l] = s;
+    const std::size_t at = static_cast<std::size_t>(r) * g.plane();
+    part[l] = level(l, r, pa->data() + at, pb->data() + at);
   }
   if (slab_s0_) {  // every rank's partial sums, placed at their levels of the whole grid
     const double start = MPI_Wtime();
@@ -349,6 +366,30 @@ double VariableViscositySolver::dot(const StaggeredVector& a, const StaggeredVec
   }
   double s = 0;
   for (double p : partials_) s += p;
+  return s;
+}
+
+double VariableViscositySolver::dot(const StaggeredVector& a, const StaggeredVector& b) const {
+  const std::size_t n = grid_.plane();
+  return level_sums(a, b, [n](int, int, const double* x, const double* y) { return level_dot(x, y, n); });
+}
+
+// One step of modified Gram-Schmidt and the next one's projection in one pass: w += alpha x, then
+// dot(w, b) (b may be w), each level updated and then summed. The same bits as axpy then dot.
+double VariableViscositySolver::axpy_dot(double alpha, const StaggeredVector& x, StaggeredVector& w,
+                                         const StaggeredVector& b) const {
+  const std::size_t n = grid_.plane();
+  const int cells = span_.cells.end - span_.cells.begin;
+  const double s = level_sums(w, b, [&](int l, int r, double* wr, const double* br) {
+    const RealArray& xs = l < cells ? x.x : l < cells + span_.faces.end - span_.faces.begin ? x.y : x.z;
+    const double* xr = xs.data() + static_cast<std::size_t>(r) * n;
+#pragma omp simd
+    for (std::size_t q = 0; q < n; ++q) wr[q] += alpha * xr[q];
+    return level_dot(wr, br, n);
+  });
+  // A slab's copy of the face above it is not one of its levels: updated, not summed.
+  const std::size_t faces = static_cast<std::size_t>(span_.faces.end - span_.faces.begin);
+  for (std::size_t q = faces * n; q < w.y.size(); ++q) w.y[q] += alpha * x.y[q];
   return s;
 }
 
@@ -398,6 +439,12 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
     throw std::logic_error("VariableViscositySolver::solve: mu does not hold the solver's levels");
   for (auto [d, src] : {std::pair{&dmu_.centre, &mu.centre}, {&dmu_.xy, &mu.xy}, {&dmu_.xz, &mu.xz}, {&dmu_.yz, &mu.yz}})
     for (std::size_t q = 0; q < d->size(); ++q) (*d)[q] = (*src)[q] - mu0_;
+  // The first iterate: 0, or the perturbation u - U of the flow `out` holds (the last step's
+  // solution, close to this one's: fewer iterations); taken before set_walls overwrites it.
+  const bool guess = opt_.guess_from_flow;
+  if (guess) take_guess(out);
+  else
+    for (RealArray* a : {&x_.x, &x_.y, &x_.z}) std::fill(a->begin(), a->end(), 0.0);
   // b0 = f + beta V_mu(U): the walls' linear flow U is not a solution when mu varies.
   if (!slab_s0_) {
     set_walls(g, base_, out);
@@ -412,15 +459,23 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
   }
   scale(beta_, b0_);
   axpy(1.0, f, b0_);
-  for (RealArray* a : {&x_.x, &x_.y, &x_.z}) std::fill(a->begin(), a->end(), 0.0);
 
   KrylovReport rep;
-  double bnorm = 0;
+  // The tolerance is relative to |S0 b0| whatever the first iterate (the residual of x = 0).
+  double bnorm = -1;
+  if (guess) {
+    precondition(b0_, v_[0], p_);
+    bnorm = std::sqrt(dot(v_[0], v_[0]));
+    if (bnorm == 0)  // the solution is 0, whatever the guess
+      for (RealArray* a : {&x_.x, &x_.y, &x_.z}) std::fill(a->begin(), a->end(), 0.0);
+  }
+  bool x_is_zero = !guess || bnorm == 0;
   auto H = [&](int i, int j) -> double& { return h_[static_cast<std::size_t>(j) * (m + 1) + i]; };
   for (;;) {
     // Residual of (I - S0 K) x = S0 b0:  S0(b0 + K x) - x.
-    if (rep.iterations == 0) {
-      precondition(b0_, v_[0], p_);
+    if (x_is_zero) {
+      if (!guess) precondition(b0_, v_[0], p_);  // (with a guess, v_[0] holds S0 b0 = 0 already)
+      x_is_zero = false;
     } else {
       coupling(x_);
       axpy(1.0, b0_, k_);
@@ -428,7 +483,7 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
       axpy(-1.0, x_, v_[0]);
     }
     const double rnorm = std::sqrt(dot(v_[0], v_[0]));
-    if (rep.iterations == 0) bnorm = rnorm;
+    if (bnorm < 0) bnorm = rnorm;
     rep.residual = bnorm > 0 ? rnorm / bnorm : 0.0;
     if (bnorm == 0 || rnorm <= opt_.tolerance * bnorm) break;
     if (rep.iterations >= opt_.max_iterations) throw_not_converged(mu, rep);
@@ -439,11 +494,12 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
     for (int j = 0; j < m && rep.iterations < opt_.max_iterations; ++j) {
       apply(v_[j], v_[j + 1]);
       ++rep.iterations;
-      for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
-        H(i, j) = dot(v_[j + 1], v_[i]);
-        axpy(-H(i, j), v_[i], v_[j + 1]);
-      }
-      H(j + 1, j) = std::sqrt(dot(v_[j + 1], v_[j + 1]));
+      // Modified Gram-Schmidt: w = v_{j+1} loses its part along v_0, ..., v_j in turn, each
+      // update fused with the next projection (the last one with |w|^2).
+      StaggeredVector& w = v_[j + 1];
+      H(0, j) = dot(w, v_[0]);
+      for (int i = 0; i < j; ++i) H(i + 1, j) = axpy_dot(-H(i, j), v_[i], w, v_[i + 1]);
+      H(j + 1, j) = std::sqrt(axpy_dot(-H(j, j), v_[j], w, w));
       if (H(j + 1, j) > 0) scale(1.0 / H(j + 1, j), v_[j + 1]);
       for (int i = 0; i < j; ++i) {  // previous Givens rotations
         const double t = cs_[i] * H(i, j) + sn_[i] * H(i + 1, j);
@@ -477,6 +533,19 @@ KrylovReport VariableViscositySolver::solve(const ViscosityField& mu, const Stag
     for (std::size_t q = 0; q < g.plane(); ++q) u[q] += y;
   }
   return rep;
+}
+
+void VariableViscositySolver::take_guess(const FlowField& out) {
+  const Grid& g = grid_;
+  if (out.u.x.size() != x_.x.size() || out.u.y.size() != x_.y.size() || out.u.z.size() != x_.z.size())
+    throw std::logic_error("VariableViscositySolver::solve: the flow does not hold the solver's levels");
+  std::copy(out.u.y.begin(), out.u.y.end(), x_.y.begin());
+  std::copy(out.u.z.begin(), out.u.z.end(), x_.z.begin());
+  for (int j = span_.cells.begin; j < span_.cells.end; ++j) {
+    const double y = base_.walls(g.y(Location::x_face, j));
+    const std::size_t at = g.index(j - span_.out_first, 0, 0);
+    for (std::size_t q = 0; q < g.plane(); ++q) x_.x[at + q] = out.u.x[at + q] - y;
+  }
 }
 
 void VariableViscositySolver::throw_not_converged(const ViscosityField& mu, const KrylovReport& rep) const {

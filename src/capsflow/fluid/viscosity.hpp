@@ -89,6 +89,10 @@ struct KrylovOptions {
   double tolerance = 1e-10;   // on the preconditioned residual, relative to |S0 (f + beta V_mu(U))|
   int max_iterations = 200;   // total GMRES iterations (each one constant-viscosity solve)
   int restart = 30;           // Krylov vectors kept (memory: restart + 4 vector fields)
+  // Start from the perturbation u - U of the flow that solve()'s `out` holds on entry (in a time
+  // loop the last step's solution, a close guess: 2.4-3x fewer iterations, docs/performance.md)
+  // instead of 0. The tolerance stays relative to |S0 b0|.
+  bool guess_from_flow = false;
 };
 
 // A good preconditioner viscosity for mu in [mu_min, mu_max]: their geometric mean (docs/fluid.md).
@@ -109,8 +113,9 @@ class VariableViscositySolver {
   VariableViscositySolver(const Grid& grid, double alpha, double beta, double mu0, KrylovOptions options, MPI_Comm comm,
                           int threads, Planning planning, BaseFlow base);
 
-  // Total velocity (walls moving) and pressure into out. Throws NumericalError if GMRES does not
-  // reach the tolerance within max_iterations (on every rank alike: the residuals are global).
+  // Total velocity (walls moving) and pressure into out (whose flow on entry is the first iterate
+  // with options.guess_from_flow). Throws NumericalError if GMRES does not reach the tolerance
+  // within max_iterations (on every rank alike: the residuals are global).
   KrylovReport solve(const ViscosityField& mu, const StaggeredVector& f, FlowField& out);
 
   double mu0() const { return mu0_; }
@@ -134,8 +139,12 @@ class VariableViscositySolver {
   void coupling(const StaggeredVector& x);                    // k_ = K x
   void apply(const StaggeredVector& x, StaggeredVector& y);  // y = (I - S0 K) x
   double dot(const StaggeredVector& a, const StaggeredVector& b) const;
+  double axpy_dot(double alpha, const StaggeredVector& x, StaggeredVector& w, const StaggeredVector& b) const;
+  template <class Vector, class Level>  // Vector: StaggeredVector, const or not
+  double level_sums(Vector& a, const StaggeredVector& b, Level&& level) const;
   void axpy(double a, const StaggeredVector& x, StaggeredVector& y) const;  // y += a x
   void scale(double a, StaggeredVector& x) const;
+  void take_guess(const FlowField& out);  // x_ = out.u - U on this rank's levels
   [[noreturn]] void throw_not_converged(const ViscosityField& mu, const KrylovReport& rep) const;
 
   Grid grid_;

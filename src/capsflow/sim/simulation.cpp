@@ -123,7 +123,8 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   }
   const bool variable = mu_min != 1.0 || mu_max != 1.0;
   const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
-  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart};
+  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart,
+                                    cfg.solver.krylov_guess == config::KrylovGuess::previous};
   if (comm != MPI_COMM_NULL) {  // the fluid on slabs, Stokes or Navier-Stokes (sim/slab_coupling.hpp)
     const bool lead = role == RankRole::leader && mpi_rank(comm) == 0 && mpi_size(comm) > 1;
     if (lead) {

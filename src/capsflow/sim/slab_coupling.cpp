@@ -49,7 +49,8 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
       second_moment_(kernel_.second_moment) {
   double mu_min = 1, mu_max = 1;
   const bool contrast = has_viscosity_contrast(cfg, mu_min, mu_max);
-  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart};
+  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart,
+                                    cfg.solver.krylov_guess == config::KrylovGuess::previous};
   const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
   if (cfg.flow.Re > 0) {
     ns_ = std::make_unique<fluid::SlabNavierStokes>(grid, cfg.flow.Re, dt, comm, threads, planning, implicitness, base);
