@@ -20,6 +20,7 @@ function(capsflow_mpi_test target name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${target} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/mpi_main.cpp)
   target_link_libraries(${target} PRIVATE ${T_LIBS} capsflow_options GTest::gtest)
+  target_compile_definitions(${target} PRIVATE CAPSFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # (the shipped examples)
   foreach(ranks 1 2 3 4)
     add_test(NAME ${name}.ranks_${ranks}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe $<TARGET_FILE:${target}>)

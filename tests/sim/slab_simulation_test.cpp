@@ -1,6 +1,7 @@
 // The coupled step with the fluid on MPI slabs (sim/slab_coupling.hpp) against the whole-grid
 // step, on 1-4 ranks: the capsules' control points bitwise the same after every step, for one
-// capsule in shear and in Poiseuille flow and for a pair that meets across slab boundaries; the
+// capsule in shear and in Poiseuille flow, for a pair that meets across slab boundaries and for the
+// shipped small suspension; with a viscosity contrast; the
 // row of fluid.csv bitwise; checkpoints that are the whole grid's and resume on any number of
 // ranks; what slabs do not support yet refused with the key. Run by ctest as `mpirun -np P`.
 #include <gtest/gtest.h>
@@ -135,6 +136,15 @@ TEST(SlabSimulation, AHeldFlowRate) {
     EXPECT_NE(whole.base().drive, fluid::BaseFlow::poiseuille(cfg.domain.size[1]).drive);  // the capsule changed it
     EXPECT_NEAR(slabs.fluid_diagnostics().flow_rate, *slabs.held_flow_rate(), 1e-12 * *slabs.held_flow_rate());
   }
+}
+
+// The shipped small suspension (6 red cells of 320 elements in a 32 x 16 x 32 box, Navier-Stokes at
+// Re = 0.001, repulsion, separation, volume correction) on 1-4 ranks: 16 levels in slabs of 16, 8,
+// 6 and 4, thinner than the kernel's halo on 4 ranks, the cells spread over all of them.
+TEST(SlabSimulation, TheSmallSuspension) {
+  const auto cfg = config::build(config::load_file(std::string(CAPSFLOW_SOURCE_DIR) + "/examples/suspension_small.toml",
+                                                   {"solver.fft_planning=\"estimate\""}));
+  expect_same_steps(cfg, 3, 1);
 }
 
 TEST(SlabSimulation, APairAcrossSlabBoundaries) {
