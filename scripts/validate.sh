@@ -5,7 +5,7 @@
 #   scripts/validate.sh [GROUP ...]    groups: sphere sphere_fine fig8 ib_order ib_lambda pairs rbc_fine pairs_fine
 #                                      (default: all but rbc_fine and pairs_fine)
 #   VALIDATE_FULL=1 scripts/validate.sh fig8    adds the 128^3 / 20480 resolution (~1 h on 2 cores)
-#   VALIDATE_FULL=2 scripts/validate.sh fig8    and 192^3 / 32768 (~6 h of one core per correction)
+#   VALIDATE_FULL=2 scripts/validate.sh fig8    and 192^3 / 32768 (~2.8 h of one core per correction)
 #   FIG8_CORRECTIONS="smoothing full" scripts/validate.sh fig8   also with the velocity corrections
 #   THREADS=2 (default: nproc), ROOT=runs/validate (default)
 #
