@@ -43,7 +43,8 @@ target_link_libraries(capsflow_analysis PUBLIC capsflow_subdivision PRIVATE caps
 
 add_library(capsflow_sim STATIC sim/capsule.cpp sim/face_lattices.cpp sim/indicator.cpp sim/simulation.cpp sim/simulation_state.cpp sim/capsule_rows.cpp
   sim/contact.cpp sim/repulsion.cpp sim/volume_correction.cpp sim/separation.cpp sim/sphere_mobility.cpp
-  sim/marker_velocity.cpp sim/slab_coupling.cpp sim/followers.cpp sim/capsule_owners.cpp sim/field_sampling.cpp)
+  sim/marker_velocity.cpp sim/slab_coupling.cpp sim/followers.cpp sim/capsule_owners.cpp sim/field_sampling.cpp
+  sim/viscosity_contrast.cpp)
 target_link_libraries(capsflow_sim PUBLIC capsflow_config capsflow_io capsflow_membrane capsflow_ib capsflow_fluid capsflow_analysis
                       PRIVATE capsflow_options fmt::fmt)
 

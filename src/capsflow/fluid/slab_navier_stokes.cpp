@@ -21,7 +21,7 @@ SlabNavierStokes::SlabNavierStokes(const Grid& grid, double re, double dt, MPI_C
       flow_(slab_flow(grid, stokes_.slab())),
       adv_(slab_vector(grid, stokes_.slab())),
       adv_prev_(slab_vector(grid, stokes_.slab())),
-      planning_threads_(std::max(1, threads)),
+      threads_(std::max(1, threads)),
       comm_(comm) {
   const Location at[3] = {Location::x_face, Location::y_face, Location::z_face};
   for (int d = 0; d < 3; ++d) halo_[d].emplace(grid, stokes_.slab(), comm, at[d], 1, 1);
@@ -52,7 +52,7 @@ void SlabNavierStokes::enable_variable_viscosity(double mu0, KrylovOptions optio
   variable_options_ = options;
   variable_.reset();  // (the old solver's memory first)
   // Planning::estimate as NavierStokes's, so that its plans are the whole grid's.
-  variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, beta_, mu0, options, comm_, planning_threads_,
+  variable_ = std::make_unique<VariableViscositySolver>(grid_, re_ / dt_, beta_, mu0, options, comm_, threads_,
                                                         Planning::estimate, base_);
   scratch_ = slab_vector(grid_, stokes_.slab());
 }
@@ -70,21 +70,19 @@ KrylovReport SlabNavierStokes::step(const StaggeredVector& f, const ViscosityFie
     const std::array<const double*, 3> u{ghosted_[0].data(), ghosted_[1].data(), ghosted_[2].data()};
     const std::array<double*, 3> out{scratch_.x.data(), scratch_.y.data(), scratch_.z.data()};
     StaggeredVector& rhs = adv_prev_;  // build_rhs wrote the rhs over N^{n-1}
-    auto update = [&](double sign) {
+    // rhs += c scratch_ on those rows (c = -+explicit_part: r + (-x) is r - x, bit for bit).
+    auto update = [&](double c) {
       const std::size_t plane = grid_.plane();
       const std::size_t cells = plane * static_cast<std::size_t>(span.cells.end - span.cells.begin);
       const std::size_t faces = plane * static_cast<std::size_t>(span.faces.end - span.faces.begin);
       for (auto [r, l, n] : {std::tuple{&rhs.x, &scratch_.x, cells}, {&rhs.y, &scratch_.y, faces}, {&rhs.z, &scratch_.z, cells}})
-        for (std::size_t q = 0; q < n; ++q) {
-          if (sign < 0) (*r)[q] -= explicit_part * (*l)[q];
-          else (*r)[q] += explicit_part * (*l)[q];
-        }
+        for (std::size_t q = 0; q < n; ++q) (*r)[q] += c * (*l)[q];
     };
     laplacian_levels(grid_, u, span.first, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), out, span.out_first,
                      span.cells, span.faces);
-    update(-1.0);
+    update(-explicit_part);
     viscous_stress_divergence(grid_, mu, u, base_.u_bottom(grid_.ly), base_.u_top(grid_.ly), out, span);
-    update(+1.0);
+    update(explicit_part);
   }
   const KrylovReport rep = variable_->solve(mu, adv_prev_, flow_);
   finish_step();

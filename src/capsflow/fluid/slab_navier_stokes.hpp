@@ -82,7 +82,7 @@ class SlabNavierStokes {
   double variable_mu0_ = 1;
   KrylovOptions variable_options_{};
   StaggeredVector scratch_;  // with variable_: Lap u^n, then V_mu(u^n), on this rank's levels
-  int planning_threads_ = 1;
+  int threads_ = 1;  // (for the variable-viscosity solver it makes)
   MPI_Comm comm_ = MPI_COMM_NULL;
 };
 

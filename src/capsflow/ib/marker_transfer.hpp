@@ -100,6 +100,14 @@ class MarkerTransfer {
     locate_lo_ = y_lo;
     locate_hi_ = y_hi;
   }
+  // The same for the markers near the y-levels [j0, j0 + nj) of spacing hy whose level 0 starts at
+  // y_bottom [a] (an MPI slab's): within the kernel's support half-width plus a cell of them; none
+  // when nj = 0 (a rank without levels).
+  void restrict_locating_to_levels(double y_bottom, double hy, int j0, int nj) {
+    const double reach = (support_half_width(kernel_) + 1.0) * hy, bottom = y_bottom + j0 * hy;
+    if (nj > 0) restrict_locating_to(bottom - reach, bottom + nj * hy + reach);
+    else restrict_locating_to(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
+  }
   // interpolate() at the markers m with mine[m] != 0 only (markers numbered over all capsules in
   // order; the others are left as they are), from fields holding the rows of `windows`: the same
   // sums, bitwise, for each marker whose support lies in the windows. Throws NumericalError naming

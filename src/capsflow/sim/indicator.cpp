@@ -26,6 +26,8 @@ IndicatorBuilder::IndicatorBuilder(const fluid::Grid& grid, MPI_Comm comm, int t
   // Own levels only; the y-faces' lattice holds the interior faces (its level j is face j + 1).
   transfer_->restrict_spreading_to({ib::LevelWindow{slab_.j0, slab_.nj}, ib::LevelWindow{slab_.j0 - 1, slab_.nj},
                                     ib::LevelWindow{slab_.j0, slab_.nj}});
+  // Points whose kernels cannot reach these levels: their y weights only (the wall check).
+  transfer_->restrict_locating_to_levels(-0.5 * grid.ly, grid.hy, slab_.j0, slab_.nj);
   g_ = fluid::slab_vector(grid, slab_);
   div_.assign(slab_.size(grid, fluid::Location::centre), 0.0);
   if (slab_.rank == 0) top_level_.assign(grid.plane(), 0.0);

@@ -18,6 +18,7 @@
 #include "capsflow/sim/capsule_loop.hpp"
 #include "capsflow/sim/face_lattices.hpp"
 #include "capsflow/sim/marker_phase.hpp"
+#include "capsflow/sim/viscosity_contrast.hpp"
 #include "capsflow/subdivision/surface_geometry.hpp"
 
 namespace capsflow::sim {
@@ -116,15 +117,10 @@ Simulation::Simulation(const config::Config& cfg, int threads, std::optional<dou
   dt_ = dt_override ? *dt_override : cfg.time.t_end / static_cast<double>(total_steps_);
   substep_window_ = std::max(1L, std::lround(cfg.time.substep_window / dt_));
   const auto planning = planning_of(cfg);
-  double mu_min = 1, mu_max = 1;
-  for (const auto& c : capsules_) {
-    mu_min = std::min(mu_min, c.viscosity_ratio);
-    mu_max = std::max(mu_max, c.viscosity_ratio);
-  }
-  const bool variable = mu_min != 1.0 || mu_max != 1.0;
-  const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
-  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart,
-                                    cfg.solver.krylov_guess == config::KrylovGuess::previous};
+  const ViscosityContrast contrast = viscosity_contrast(cfg);
+  const bool variable = contrast.any();
+  const double mu0 = contrast.mu0();
+  const fluid::KrylovOptions krylov = krylov_options(cfg);
   if (comm != MPI_COMM_NULL) {  // the fluid on slabs, Stokes or Navier-Stokes (sim/slab_coupling.hpp)
     const bool lead = role == RankRole::leader && mpi_rank(comm) == 0 && mpi_size(comm) > 1;
     if (lead) {

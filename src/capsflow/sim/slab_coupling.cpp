@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +11,7 @@
 #include "capsflow/ib/kernels.hpp"
 #include "capsflow/ib/velocity_correction.hpp"
 #include "capsflow/sim/capsule_loop.hpp"
+#include "capsflow/sim/viscosity_contrast.hpp"
 
 namespace capsflow::sim {
 namespace {
@@ -26,15 +26,6 @@ MPI_Comm supported_on_slabs(const config::Config& cfg, MPI_Comm comm) {
   return comm;
 }
 
-// The range of the capsules' viscosity ratios and 1, and whether it is more than 1.
-bool has_viscosity_contrast(const config::Config& cfg, double& mu_min, double& mu_max) {
-  for (const auto& c : cfg.capsules) {
-    mu_min = std::min(mu_min, c.viscosity_ratio);
-    mu_max = std::max(mu_max, c.viscosity_ratio);
-  }
-  return mu_min != 1.0 || mu_max != 1.0;
-}
-
 }  // namespace
 
 void SlabCoupling::check_supported(const config::Config& cfg, MPI_Comm comm) { (void)supported_on_slabs(cfg, comm); }
@@ -47,11 +38,9 @@ SlabCoupling::SlabCoupling(const config::Config& cfg, const fluid::Grid& grid, c
       full_(cfg.ib.velocity_correction == config::VelocityCorrectionChoice::full),
       kernel_(ib::kernel_spec(cfg.ib.kernel)),
       second_moment_(kernel_.second_moment) {
-  double mu_min = 1, mu_max = 1;
-  const bool contrast = has_viscosity_contrast(cfg, mu_min, mu_max);
-  const fluid::KrylovOptions krylov{cfg.solver.krylov_tolerance, cfg.solver.krylov_max_iterations, cfg.solver.krylov_restart,
-                                    cfg.solver.krylov_guess == config::KrylovGuess::previous};
-  const double mu0 = fluid::preconditioner_viscosity(mu_min, mu_max);
+  const bool contrast = viscosity_contrast(cfg).any();
+  const fluid::KrylovOptions krylov = krylov_options(cfg);
+  const double mu0 = viscosity_contrast(cfg).mu0();
   if (cfg.flow.Re > 0) {
     ns_ = std::make_unique<fluid::SlabNavierStokes>(grid, cfg.flow.Re, dt, comm, threads, planning, implicitness, base);
     if (cfg.flow.initial == config::InitialFlow::rest) ns_->set_rest();
@@ -97,10 +86,7 @@ void SlabCoupling::spread(ib::MarkerTransfer& transfer, const std::vector<const 
   transfer.restrict_spreading_to(own_windows());  // own levels only: not the copy of the face above
   // Markers farther than the kernel's reach (plus a cell) from this rank's levels add nothing to
   // them and are interpolated by another rank: their y weights only (the wall check).
-  const fluid::Slab& own = slab();
-  const double reach = (kernel_.half_width + 1.0) * grid_.hy, bottom = -0.5 * grid_.ly + own.j0 * grid_.hy;
-  if (own.nj > 0) transfer.restrict_locating_to(bottom - reach, bottom + own.nj * grid_.hy + reach);
-  else transfer.restrict_locating_to(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
+  transfer.restrict_locating_to_levels(-0.5 * grid_.ly, grid_.hy, slab().j0, slab().nj);
   transfer.locate_and_spread(sets, names, forces, {force_.x.data(), force_.y.data(), force_.z.data()}, drive,
                              &spread_record_);
   // The rank that holds a marker's cell interpolates it: its halo holds the kernel's support.
